@@ -1,0 +1,157 @@
+// The component base, after RTT's TaskCore: a lifecycle of virtual hooks that return bool, and an
+// interface (properties, ports, operations) declared in the constructor. Unlike RTT, every refused
+// transition says why, and a hook that throws leaves the component in Exception with the message kept.
+//
+// Lifecycle: PreOperational -configure-> Stopped -start-> Running -stop-> Stopped -cleanup-> PreOperational.
+// Running -error()-> RunTimeError -recover()-> Running. A throwing hook -> Exception -cleanup-> PreOperational.
+//
+// Constructors only declare the interface: they open no file, socket or thread (the deployer builds
+// components to validate a deployment). Resources are taken in configureHook and released in cleanupHook.
+#pragma once
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "runtime/operation.hpp"
+#include "runtime/port.hpp"
+#include "runtime/property.hpp"
+#include "runtime/task_state.hpp"
+
+namespace safedoor {
+
+class Activity;
+
+// The outcome of a lifecycle call or an operation: ok, or refused with the reason.
+struct Result {
+  bool ok = true;
+  std::string message;
+  static Result success() { return {true, ""}; }
+  static Result failure(std::string why) { return {false, std::move(why)}; }
+  explicit operator bool() const { return ok; }
+};
+
+class Component {
+ public:
+  explicit Component(std::string name);
+  virtual ~Component();
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+
+  const std::string& name() const { return name_; }
+  const std::string& type() const { return type_; }
+  void set_type(std::string t) { type_ = std::move(t); }
+
+  // Lifecycle. Each returns a failure with the reason when the transition is not allowed or a hook refuses.
+  Result configure();
+  Result start();
+  Result stop();
+  Result cleanup();
+  Result recover();
+
+  TaskState state() const { return state_.load(std::memory_order_acquire); }
+  bool is_running() const { auto s = state(); return s == TaskState::Running || s == TaskState::RunTimeError; }
+  // Why the component is in RunTimeError or Exception, or why the last transition was refused.
+  std::string message() const;
+
+  // One cycle, called by the activity: pending operation, then updateHook (errorHook in RunTimeError),
+  // then the slaves if updateHook did not run them. Never throws.
+  void update() noexcept;
+
+  // Interface.
+  const std::vector<std::unique_ptr<PropertyBase>>& properties() const { return properties_; }
+  const std::vector<PortBase*>& ports() const { return ports_; }
+  const std::vector<std::unique_ptr<Operation>>& operations() const { return operations_; }
+  PropertyBase* property(const std::string& name) const;
+  PortBase* port(const std::string& name) const;
+  const Operation* operation(const std::string& name) const;
+  // Calls an operation: in the component's own thread between cycles when it has one and runs,
+  // otherwise in the caller's thread. Throws std::runtime_error with the reason on failure.
+  Value call(const std::string& name, const std::vector<Value>& args, double timeout_s = 5.0);
+  // Sets a property; refused while the component runs (its thread reads properties unguarded).
+  Result set_property(const std::string& name, const Value& v);
+  Result set_property_text(const std::string& name, const std::string& text);
+
+  // Execution context.
+  void set_activity(Activity* a) { activity_ = a; }
+  Activity* activity() const { return activity_; }
+  // Time of the current cycle: simulated in lockstep, CLOCK_MONOTONIC in real time. Seconds.
+  double time_s() const;
+  // File descriptors whose readability should wake an event-driven activity (for example a UDP socket).
+  const std::vector<int>& event_fds() const { return event_fds_; }
+
+ protected:
+  virtual bool configureHook() { return true; }
+  virtual bool startHook() { return true; }
+  virtual void updateHook() {}
+  virtual void errorHook() {}
+  virtual void stopHook() {}
+  virtual void cleanupHook() {}
+
+  // From inside updateHook: enter RunTimeError with a reason. No allocation (the text is truncated at 255).
+  void error(const char* why) noexcept;
+  // From a hook that returns false: `return fail("why");`.
+  bool fail(const std::string& why);
+  // Runs this component's slave activities now (at most once per cycle); see SlaveActivity.
+  void run_slaves() noexcept;
+
+  template <typename T>
+  Property<T>& add_property(const std::string& name, T& ref, const std::string& description,
+                            const std::string& unit = "") {
+    auto p = std::make_unique<Property<T>>(name, ref, description, unit);
+    Property<T>& out = *p;
+    add_property_base(std::move(p));
+    return out;
+  }
+  void add_port(PortBase& port);
+  // An input port whose new data wakes this component when its activity is event-driven.
+  void add_event_port(PortBase& port) {
+    add_port(port);
+    port.mark_event_port();
+  }
+  void add_operation(const std::string& name, Operation::Function fn, const std::string& description,
+                     std::vector<OperationArg> args = {});
+  void add_event_fd(int fd) { event_fds_.push_back(fd); }
+  void remove_event_fd(int fd);
+
+ private:
+  friend class Deployment;
+  void set_name(std::string n) { name_ = std::move(n); }
+  void add_property_base(std::unique_ptr<PropertyBase> p);
+  void set_message(const char* text) noexcept;
+  Result enter(TaskState from_ok1, TaskState from_ok2, TaskState to, const char* verb, bool (Component::*hook)());
+  bool run_hook(bool (Component::*hook)(), std::string& why);
+  void run_pending_operation() noexcept;
+
+  std::string name_;
+  std::string type_;
+  std::atomic<TaskState> state_{TaskState::PreOperational};
+  std::vector<std::unique_ptr<PropertyBase>> properties_;
+  std::vector<PortBase*> ports_;
+  std::vector<std::unique_ptr<Operation>> operations_;
+  std::vector<int> event_fds_;
+  Activity* activity_ = nullptr;
+  bool slaves_ran_ = false;
+
+  // Message buffer: written by the component's thread, read by the host (sequence-checked copy).
+  std::atomic<uint32_t> message_seq_{0};
+  char message_[256] = {};
+  std::string refusal_;  // host-side reason of the last refused transition
+  mutable std::mutex host_mutex_;  // serialises host-side lifecycle calls and direct operation calls
+
+  // Operation mailbox: the caller posts, the component's thread runs it between cycles.
+  std::mutex op_mutex_;
+  std::condition_variable op_cv_;
+  const Operation* op_pending_ = nullptr;
+  const std::vector<Value>* op_args_ = nullptr;
+  Value op_result_;
+  std::exception_ptr op_error_;
+  std::atomic<bool> op_posted_{false};
+  std::atomic<bool> op_done_{false};
+};
+
+}  // namespace safedoor

@@ -1,0 +1,64 @@
+#include "runtime/factory.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace safedoor {
+
+ComponentFactory& ComponentFactory::instance() {
+  static ComponentFactory factory;
+  return factory;
+}
+
+bool ComponentFactory::add(const std::string& type, const std::string& description, Maker make) {
+  return types_.emplace(type, Entry{description, std::move(make)}).second;
+}
+
+std::vector<std::string> ComponentFactory::types() const {
+  std::vector<std::string> out;
+  for (auto& [name, e] : types_) out.push_back(name);
+  return out;
+}
+
+const std::string& ComponentFactory::description(const std::string& type) const {
+  auto it = types_.find(type);
+  if (it == types_.end()) throw std::invalid_argument("unknown component type '" + type + "'");
+  return it->second.description;
+}
+
+std::unique_ptr<Component> ComponentFactory::create(const std::string& type, const std::string& instance_name) const {
+  auto it = types_.find(type);
+  if (it == types_.end()) throw std::invalid_argument("unknown component type '" + type + "'");
+  auto c = it->second.make(instance_name);
+  c->set_type(type);
+  return c;
+}
+
+std::string describe_component_types() {
+  const auto& f = ComponentFactory::instance();
+  std::ostringstream out;
+  for (const auto& type : f.types()) {
+    auto c = f.create(type, type);
+    out << type << ": " << f.description(type) << "\n";
+    if (!c->properties().empty()) out << "  properties:\n";
+    for (const auto& p : c->properties()) {
+      out << "    " << p->name() << " (" << p->type_name() << ") = " << p->get_text();
+      if (!p->unit().empty()) out << " [" << p->unit() << "]";
+      if (!p->range_text().empty()) out << " range " << p->range_text();
+      out << ": " << p->description() << "\n";
+    }
+    if (!c->ports().empty()) out << "  ports:\n";
+    for (const auto* p : c->ports())
+      out << "    " << (p->is_input() ? "in  " : "out ") << p->name() << " (" << p->type_name()
+          << "): " << p->description() << "\n";
+    if (!c->operations().empty()) out << "  operations:\n";
+    for (const auto& o : c->operations()) {
+      out << "    " << o->name() << "(";
+      for (std::size_t i = 0; i < o->args().size(); ++i) out << (i ? ", " : "") << o->args()[i].name;
+      out << "): " << o->description() << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace safedoor

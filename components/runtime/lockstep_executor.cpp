@@ -1,0 +1,97 @@
+#include "runtime/lockstep_executor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "runtime/activity.hpp"
+#include "runtime/component.hpp"
+
+namespace safedoor {
+
+namespace {
+constexpr int kMaxEventRounds = 10000;
+int64_t to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+}  // namespace
+
+void LockstepExecutor::add(Activity* a) {
+  switch (a->kind()) {
+    case ActivityKind::Periodic: {
+      int64_t p = std::max<int64_t>(1, to_ns(a->spec().period_s));
+      periodic_.push_back({a, p, now_ns_, periodic_.size()});
+      break;
+    }
+    case ActivityKind::EventDriven:
+      event_driven_.push_back(a);
+      last_event_ns_.push_back(now_ns_);
+      break;
+    case ActivityKind::Slave:
+      break;
+  }
+}
+
+int64_t LockstepExecutor::next_timeout_ns() const {
+  int64_t best = std::numeric_limits<int64_t>::max();
+  for (std::size_t i = 0; i < event_driven_.size(); ++i) {
+    double t = event_driven_[i]->spec().timeout_s;
+    if (t > 0 && event_driven_[i]->component().is_running()) best = std::min(best, last_event_ns_[i] + to_ns(t));
+  }
+  return best;
+}
+
+bool LockstepExecutor::drain_events(std::string& err) {
+  for (int round = 0; round < kMaxEventRounds; ++round) {
+    bool any = false;
+    for (std::size_t i = 0; i < event_driven_.size(); ++i) {
+      Activity* a = event_driven_[i];
+      if (!a->ready()) continue;
+      a->trigger().consume();
+      a->step(now_ns_, false);
+      last_event_ns_[i] = now_ns_;
+      any = true;
+    }
+    if (!any) return true;
+  }
+  err = "event-driven activities kept triggering each other for " + std::to_string(kMaxEventRounds) +
+        " rounds at t = " + std::to_string(now_s()) + " s";
+  return false;
+}
+
+bool LockstepExecutor::step(double seconds, std::string& err) {
+  const int64_t end = now_ns_ + std::max<int64_t>(0, to_ns(seconds));
+  if (!drain_events(err)) return false;
+  for (;;) {
+    // A stopped event-driven component's timeout counts from when it runs again.
+    for (std::size_t i = 0; i < event_driven_.size(); ++i)
+      if (!event_driven_[i]->component().is_running()) last_event_ns_[i] = now_ns_;
+    // The earliest due periodic activity: ties go to the higher priority, then to declaration order.
+    Entry* next = nullptr;
+    for (auto& e : periodic_) {
+      if (!next || e.next_ns < next->next_ns ||
+          (e.next_ns == next->next_ns && e.activity->spec().priority > next->activity->spec().priority))
+        next = &e;
+    }
+    int64_t t_periodic = next ? next->next_ns : std::numeric_limits<int64_t>::max();
+    int64_t t_timeout = next_timeout_ns();
+    int64_t t = std::min(t_periodic, t_timeout);
+    if (t > end) break;
+    now_ns_ = std::max(now_ns_, t);
+    if (t_timeout <= t_periodic) {
+      for (std::size_t i = 0; i < event_driven_.size(); ++i) {
+        double to = event_driven_[i]->spec().timeout_s;
+        if (to > 0 && event_driven_[i]->component().is_running() && last_event_ns_[i] + to_ns(to) <= now_ns_) {
+          event_driven_[i]->step(now_ns_, true);
+          last_event_ns_[i] = now_ns_;
+        }
+      }
+    } else {
+      next->activity->step(now_ns_, false);
+      next->next_ns += next->period_ns;
+    }
+    if (!drain_events(err)) return false;
+  }
+  now_ns_ = end;
+  return true;
+}
+
+}  // namespace safedoor

@@ -1,0 +1,41 @@
+// Simulated time for a whole deployment. It steps every activity in the order a real-time run would:
+// periodic activities at their due times (earlier first; at equal times higher priority, then the order
+// of declaration), and after each of them every event-driven activity whose data has arrived, until no
+// more is pending; event-driven timeouts fire at their simulated due times. Deterministic, and as fast
+// as the machine allows.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace safedoor {
+
+class Activity;
+
+class LockstepExecutor {
+ public:
+  // Activities in declaration order; slaves are skipped (their masters run them).
+  void add(Activity* a);
+  // Advances simulated time by `seconds`, running everything due in (now, now + seconds].
+  // Returns false with a message in `err` if event-driven activities keep triggering each other without end.
+  bool step(double seconds, std::string& err);
+  int64_t now_ns() const { return now_ns_; }
+  double now_s() const { return static_cast<double>(now_ns_) * 1e-9; }
+
+ private:
+  struct Entry {
+    Activity* activity;
+    int64_t period_ns;
+    int64_t next_ns;
+    std::size_t order;
+  };
+  bool drain_events(std::string& err);
+  int64_t next_timeout_ns() const;
+
+  std::vector<Entry> periodic_;
+  std::vector<Activity*> event_driven_;
+  std::vector<int64_t> last_event_ns_;
+  int64_t now_ns_ = 0;
+};
+
+}  // namespace safedoor

@@ -1,0 +1,231 @@
+// Typed data-flow ports, after RTT's InputPort/OutputPort: write() never blocks, read() returns a
+// FlowStatus, and neither allocates once connected. Channels are created at connection time.
+#pragma once
+#include <memory>
+#include <mutex>
+#include <string>
+#include <typeindex>
+#include <vector>
+
+#include "runtime/channel.hpp"
+#include "runtime/conn_policy.hpp"
+#include "runtime/event_trigger.hpp"
+#include "runtime/host_value.hpp"
+#include "runtime/type_name.hpp"
+
+namespace safedoor {
+
+class Component;
+
+class PortBase {
+ public:
+  enum class Direction { Input, Output };
+
+  PortBase(std::string name, std::string description, Direction dir)
+      : name_(std::move(name)), description_(std::move(description)), direction_(dir) {}
+  virtual ~PortBase() = default;
+  PortBase(const PortBase&) = delete;
+  PortBase& operator=(const PortBase&) = delete;
+
+  const std::string& name() const { return name_; }
+  const std::string& description() const { return description_; }
+  Direction direction() const { return direction_; }
+  bool is_input() const { return direction_ == Direction::Input; }
+  virtual std::string type_name() const = 0;
+  virtual std::type_index type() const = 0;
+
+  const Component* owner() const { return owner_; }
+  void set_owner(const Component* c) { owner_ = c; }
+  // "Instance.port", for messages.
+  std::string full_name() const;
+
+  // Host (Python) access; may allocate. Output ports are read through a monitoring tap, input ports that
+  // no component writes can be written. Both return false with a message in `err` when refused.
+  virtual bool host_supported() const = 0;
+  virtual bool host_read(HostMatrix& out, FlowStatus& status, std::string& err) = 0;
+  virtual bool host_write(const HostMatrix& in, std::string& err) = 0;
+
+  virtual bool connected() const = 0;
+
+  // Output ports: connect to `reader` with `policy`; refuses a type mismatch or a reader that has a writer.
+  virtual bool connect_to(PortBase& reader, ConnPolicy policy, std::string& err) {
+    (void)reader;
+    (void)policy;
+    err = full_name() + " is an input port; connections go from an output port";
+    return false;
+  }
+  // Input ports declared as event ports wake an event-driven activity through this trigger.
+  virtual void set_trigger(EventTrigger*) {}
+  bool is_event_port() const { return event_port_; }
+  void mark_event_port() { event_port_ = true; }
+
+ private:
+  bool event_port_ = false;
+  std::string name_;
+  std::string description_;
+  Direction direction_;
+  const Component* owner_ = nullptr;
+};
+
+template <typename T>
+class OutputPort;
+
+template <typename T>
+class InputPort : public PortBase {
+ public:
+  explicit InputPort(std::string name, std::string description = "")
+      : PortBase(std::move(name), std::move(description), Direction::Input),
+        channel_(std::make_shared<Channel<T>>(ConnPolicy::data())) {}
+
+  std::string type_name() const override { return TypeName<T>::get(); }
+  std::type_index type() const override { return typeid(T); }
+
+  // NewData: `out` holds a sample not read before; OldData: the last sample again; NoData: none ever.
+  FlowStatus read(T& out) noexcept {
+    if (channel_->pop(last_)) {
+      has_last_ = true;
+      out = last_;
+      return FlowStatus::NewData;
+    }
+    if (!has_last_) return FlowStatus::NoData;
+    out = last_;
+    return FlowStatus::OldData;
+  }
+
+  bool connected() const override { return writer_ != nullptr; }
+  const PortBase* writer() const { return writer_; }
+  const ConnPolicy& policy() const { return channel_->policy(); }
+  const Channel<T>& channel() const { return *channel_; }
+
+  // Set by an event-driven activity that wants to wake when this port receives data.
+  void set_trigger(EventTrigger* t) override { trigger_ = t; }
+  EventTrigger* trigger() const { return trigger_; }
+
+  bool host_supported() const override { return HostCodec<T>::supported; }
+  bool host_read(HostMatrix&, FlowStatus&, std::string& err) override {
+    err = "input port " + full_name() + " is read by its component; read the output port that feeds it";
+    return false;
+  }
+  bool host_write(const HostMatrix& in, std::string& err) override {
+    if constexpr (HostCodec<T>::supported) {
+      if (writer_) {
+        err = "input port " + full_name() + " is written by " + writer_->full_name() +
+              "; one writer per connection";
+        return false;
+      }
+      T v{};
+      if (!HostCodec<T>::from_host(in, v, err)) {
+        err = "port " + full_name() + " (" + type_name() + "): " + err;
+        return false;
+      }
+      std::lock_guard<std::mutex> lock(host_mutex_);
+      channel_->push(v);
+      if (trigger_) trigger_->signal();
+      return true;
+    } else {
+      (void)in;
+      err = "port " + full_name() + " has type " + type_name() + ", which has no host conversion";
+      return false;
+    }
+  }
+
+  // Unread samples and refusals on the current channel (for tests and diagnostics).
+  std::size_t pending() const { return channel_->pending(); }
+
+ private:
+  friend class OutputPort<T>;
+  std::shared_ptr<Channel<T>> channel_;
+  const PortBase* writer_ = nullptr;
+  EventTrigger* trigger_ = nullptr;
+  T last_{};
+  bool has_last_ = false;
+  std::mutex host_mutex_;
+};
+
+template <typename T>
+class OutputPort : public PortBase {
+ public:
+  explicit OutputPort(std::string name, std::string description = "")
+      : PortBase(std::move(name), std::move(description), Direction::Output),
+        tap_(std::make_shared<Channel<T>>(ConnPolicy::data())) {}
+
+  std::string type_name() const override { return TypeName<T>::get(); }
+  std::type_index type() const override { return typeid(T); }
+
+  // Never blocks or allocates. Returns false when a Buffer connection refused the sample (full).
+  bool write(const T& sample) noexcept {
+    bool all = true;
+    for (auto& c : connections_) {
+      all = c.channel->push(sample) && all;
+      if (c.reader->trigger_) c.reader->trigger_->signal();
+    }
+    tap_->push(sample);
+    ++written_;
+    return all;
+  }
+
+  // Connects to `reader` with `policy`; refuses a type mismatch or a reader that already has a writer.
+  bool connect_to(PortBase& reader, ConnPolicy policy, std::string& err) override {
+    auto* in = dynamic_cast<InputPort<T>*>(&reader);
+    if (!reader.is_input()) {
+      err = "cannot connect " + full_name() + " to " + reader.full_name() + ": both are output ports";
+      return false;
+    }
+    if (!in) {
+      err = "type mismatch: " + full_name() + " is " + type_name() + " but " + reader.full_name() + " is " +
+            reader.type_name();
+      return false;
+    }
+    if (in->writer_) {
+      err = "input port " + in->full_name() + " already has a writer (" + in->writer_->full_name() +
+            "); one writer per connection";
+      return false;
+    }
+    in->channel_ = std::make_shared<Channel<T>>(policy);
+    in->writer_ = this;
+    connections_.push_back({in->channel_, in});
+    return true;
+  }
+
+  std::size_t connection_count() const { return connections_.size(); }
+  uint64_t written() const { return written_; }
+
+  bool connected() const override { return !connections_.empty(); }
+  bool host_supported() const override { return HostCodec<T>::supported; }
+  bool host_read(HostMatrix& out, FlowStatus& status, std::string& err) override {
+    if constexpr (HostCodec<T>::supported) {
+      std::lock_guard<std::mutex> lock(host_mutex_);
+      if (tap_->pop(host_last_)) {
+        host_has_ = true;
+        status = FlowStatus::NewData;
+      } else {
+        status = host_has_ ? FlowStatus::OldData : FlowStatus::NoData;
+      }
+      if (host_has_) out = HostCodec<T>::to_host(host_last_);
+      return true;
+    } else {
+      (void)out;
+      (void)status;
+      err = "port " + full_name() + " has type " + type_name() + ", which has no host conversion";
+      return false;
+    }
+  }
+  bool host_write(const HostMatrix&, std::string& err) override {
+    err = "output port " + full_name() + " is written by its component only";
+    return false;
+  }
+
+ private:
+  struct Connection {
+    std::shared_ptr<Channel<T>> channel;
+    InputPort<T>* reader;
+  };
+  std::vector<Connection> connections_;
+  std::shared_ptr<Channel<T>> tap_;
+  uint64_t written_ = 0;
+  std::mutex host_mutex_;
+  T host_last_{};
+  bool host_has_ = false;
+};
+
+}  // namespace safedoor

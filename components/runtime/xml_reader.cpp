@@ -1,0 +1,316 @@
+// The Orocos cpf reader: <properties> with components as <struct name="Instance" type="Type">,
+// ConnPolicy structs named after their connection, and <simple name="Include"> of other files.
+#include <tinyxml2.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "runtime/deployment_spec.hpp"
+#include "runtime/property.hpp"
+
+namespace safedoor {
+
+namespace fs = std::filesystem;
+using tinyxml2::XMLElement;
+
+std::string Problem::text() const {
+  std::string out = where.file + ":" + std::to_string(where.line) + ": ";
+  if (!where.element.empty()) out += where.element + ": ";
+  return out + message;
+}
+
+namespace {
+
+const std::set<std::string> kIntTypes = {"short", "long", "llong", "ushort", "ulong", "ullong", "octet"};
+
+std::string attr(const XMLElement* e, const char* name) {
+  const char* v = e->Attribute(name);
+  return v ? v : "";
+}
+
+std::string tag_text(const XMLElement* e) {
+  std::string out = std::string("<") + e->Name();
+  for (const char* a : {"name", "type"}) {
+    if (e->Attribute(a)) out += std::string(" ") + a + "=\"" + e->Attribute(a) + "\"";
+  }
+  return out + ">";
+}
+
+class Reader {
+ public:
+  Reader(DeploymentSpec& spec, std::vector<Problem>& problems) : spec_(spec), problems_(problems) {}
+
+  void read_file(const std::string& path, const SourceLocation* included_from) {
+    std::string canonical = fs::weakly_canonical(fs::path(path)).string();
+    if (open_.count(canonical)) {
+      problem(*included_from, "include cycle: " + path + " includes itself, directly or through other files");
+      return;
+    }
+    if (!fs::exists(path)) {
+      if (included_from) problem(*included_from, "include file not found: " + path);
+      else problems_.push_back({{path, 0, ""}, "deployment file not found"});
+      return;
+    }
+    tinyxml2::XMLDocument doc;
+    if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+      problems_.push_back({{path, doc.ErrorLineNum(), ""},
+                           std::string("XML is not well-formed: ") + doc.ErrorName() + ": " + clean(doc.ErrorStr())});
+      return;
+    }
+    file_ = path;
+    const XMLElement* root = doc.RootElement();
+    if (!root || std::string(root->Name()) != "properties") {
+      problem(root, "the root element must be <properties> (an Orocos cpf file)");
+      return;
+    }
+    open_.insert(canonical);
+    for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) read_top(e);
+    open_.erase(canonical);
+  }
+
+ private:
+  static std::string clean(const char* s) {
+    std::string out = s ? s : "";
+    for (char& c : out)
+      if (c == '\n' || c == '\r') c = ' ';
+    return out;
+  }
+
+  SourceLocation loc(const XMLElement* e) const { return {file_, e ? e->GetLineNum() : 0, e ? tag_text(e) : ""}; }
+  void problem(const XMLElement* e, const std::string& msg) { problems_.push_back({loc(e), msg}); }
+  void problem(const SourceLocation& l, const std::string& msg) { problems_.push_back({l, msg}); }
+
+  bool is(const XMLElement* e, const char* tag) const { return std::string(e->Name()) == tag; }
+
+  // The text of a simple's <value>; false (with a problem) when it has none.
+  bool simple_value(const XMLElement* e, std::string& out) {
+    const XMLElement* v = e->FirstChildElement("value");
+    if (!v) {
+      problem(e, "a <simple> needs a <value>");
+      return false;
+    }
+    out = v->GetText() ? v->GetText() : "";
+    return true;
+  }
+
+  bool simple_of(const XMLElement* e, const std::set<std::string>& types, const char* what, std::string& out) {
+    if (!is(e, "simple")) {
+      problem(e, std::string("expected a <simple> holding ") + what);
+      return false;
+    }
+    if (!types.count(attr(e, "type"))) {
+      std::string allowed;
+      for (auto& t : types) allowed += (allowed.empty() ? "" : ", ") + t;
+      problem(e, "wrong value type '" + attr(e, "type") + "' for " + what + " (expected " + allowed + ")");
+      return false;
+    }
+    return simple_value(e, out);
+  }
+
+  void read_top(const XMLElement* e) {
+    std::string name = attr(e, "name"), type = attr(e, "type");
+    if (is(e, "simple") && name == "Include") {
+      std::string file;
+      if (!simple_of(e, {"string"}, "an include path", file)) return;
+      fs::path target = fs::path(file).is_absolute() ? fs::path(file) : fs::path(file_).parent_path() / file;
+      SourceLocation here = loc(e);
+      std::string saved = file_;
+      read_file(target.lexically_normal().string(), &here);
+      file_ = saved;
+      return;
+    }
+    if (is(e, "description")) return;
+    if (!is(e, "struct")) {
+      problem(e, "unexpected element at the top level (expected a component struct, a ConnPolicy or an Include)");
+      return;
+    }
+    if (name.empty()) {
+      problem(e, "a top-level struct needs a name");
+      return;
+    }
+    if (type == "ConnPolicy") read_policy(e);
+    else read_component(e);
+  }
+
+  void read_policy(const XMLElement* e) {
+    ConnPolicySpec p;
+    p.name = attr(e, "name");
+    p.where = loc(e);
+    bool size_given = false;
+    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
+      if (is(f, "description")) continue;
+      std::string field = attr(f, "name"), text;
+      if (field == "type") {
+        if (!simple_of(f, {"short", "long", "string"}, "a connection type", text)) continue;
+        if (text == "0" || text == "DATA") p.policy.type = ConnType::Data;
+        else if (text == "1" || text == "BUFFER") p.policy.type = ConnType::Buffer;
+        else if (text == "2" || text == "CIRCULAR_BUFFER") p.policy.type = ConnType::CircularBuffer;
+        else problem(f, "unknown connection type '" + text + "' (0 DATA, 1 BUFFER, 2 CIRCULAR_BUFFER)");
+      } else if (field == "size") {
+        if (!simple_of(f, kIntTypes, "a buffer size", text)) continue;
+        int64_t n = 0;
+        std::string err = detail::parse_int(text, n);
+        if (!err.empty()) problem(f, err);
+        else if (n < 1 || n > 1000000) problem(f, "buffer size " + text + " is out of range [1, 1000000]");
+        else p.policy.size = static_cast<std::size_t>(n);
+        size_given = true;
+      } else {
+        problem(f, "unknown ConnPolicy field '" + field + "' (supported: type, size)");
+      }
+    }
+    if (p.policy.type != ConnType::Data && !size_given) problem(e, "a buffered connection needs a size");
+    spec_.policies.push_back(p);
+  }
+
+  void read_component(const XMLElement* e) {
+    ComponentSpec c;
+    c.name = attr(e, "name");
+    c.type = attr(e, "type");
+    c.where = loc(e);
+    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
+      std::string field = attr(f, "name"), text;
+      if (is(f, "description")) continue;
+      if (field == "Activity" && is(f, "struct")) read_activity(f, c);
+      else if (field == "Properties" && is(f, "struct")) read_properties(f, c);
+      else if (field == "Ports" && is(f, "struct")) read_ports(f, c);
+      else if (field == "AutoConf" || field == "AutoStart") {
+        if (!simple_of(f, {"boolean"}, field.c_str(), text)) continue;
+        bool b = false;
+        std::string err = detail::parse_bool(text, b);
+        if (!err.empty()) problem(f, err);
+        (field == "AutoConf" ? c.auto_conf : c.auto_start) = b;
+      } else {
+        problem(f, "unknown element '" + field + "' in component " + c.name +
+                       " (expected Activity, Properties, Ports, AutoConf or AutoStart)");
+      }
+    }
+    spec_.components.push_back(std::move(c));
+  }
+
+  void read_activity(const XMLElement* e, ComponentSpec& c) {
+    std::string type = attr(e, "type");
+    ActivitySpec& a = c.activity;
+    c.has_activity = true;
+    c.activity_where = loc(e);
+    if (type == "PeriodicActivity" || type == "Activity") a.kind = ActivityKind::Periodic;
+    else if (type == "EventDrivenActivity" || type == "FileDescriptorActivity" || type == "NonPeriodicActivity")
+      a.kind = ActivityKind::EventDriven;
+    else if (type == "SlaveActivity") a.kind = ActivityKind::Slave;
+    else {
+      problem(e, "unknown activity type '" + type +
+                     "' (PeriodicActivity, Activity, EventDrivenActivity, FileDescriptorActivity, SlaveActivity)");
+      c.has_activity = false;
+      return;
+    }
+    bool period_given = false;
+    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
+      if (is(f, "description")) continue;
+      std::string field = attr(f, "name"), text;
+      if (field == "Period" || field == "Timeout") {
+        if (!simple_of(f, {"double", "float"}, field.c_str(), text)) continue;
+        double d = 0;
+        std::string err = detail::parse_double(text, d);
+        if (!err.empty()) { problem(f, err); continue; }
+        if (field == "Period") {
+          period_given = true;
+          if (d < 0 || d > 10.0 || (a.kind == ActivityKind::Periodic && d <= 0))
+            problem(f, "period " + text + " s is out of range (0, 10]");
+          a.period_s = d;
+          if (type == "Activity" && d == 0) a.kind = ActivityKind::EventDriven;
+        } else {
+          if (d < 0 || d > 3600) problem(f, "timeout " + text + " s is out of range [0, 3600]");
+          a.timeout_s = d;
+        }
+      } else if (field == "Priority" || field == "CpuAffinity") {
+        if (!simple_of(f, kIntTypes, field.c_str(), text)) continue;
+        int64_t n = 0;
+        std::string err = detail::parse_int(text, n);
+        if (!err.empty()) { problem(f, err); continue; }
+        if (field == "Priority") {
+          if (n < 0 || n > 99) problem(f, "priority " + text + " is out of range [0, 99]");
+          a.priority = static_cast<int>(n);
+        } else {
+          if (n < -1 || n > 1023) problem(f, "CPU " + text + " is out of range [-1, 1023]");
+          a.cpu = static_cast<int>(n);
+        }
+      } else if (field == "Scheduler") {
+        if (!simple_of(f, {"string", "long", "short"}, "a scheduler", text)) continue;
+        if (text == "ORO_SCHED_RT" || text == "1") a.scheduler = "ORO_SCHED_RT";
+        else if (text == "ORO_SCHED_OTHER" || text == "0") a.scheduler = "ORO_SCHED_OTHER";
+        else problem(f, "unknown scheduler '" + text + "' (ORO_SCHED_RT or ORO_SCHED_OTHER)");
+      } else if (field == "Master") {
+        if (!simple_of(f, {"string"}, "the master's instance name", text)) continue;
+        a.master = text;
+      } else {
+        problem(f, "unknown activity field '" + field + "' (Period, Priority, Scheduler, CpuAffinity, Master, Timeout)");
+      }
+    }
+    if (a.kind == ActivityKind::Periodic && !period_given) problem(e, "a periodic activity needs a Period");
+    if (a.kind == ActivityKind::Slave && a.master.empty()) problem(e, "a SlaveActivity needs a Master");
+    if (a.kind != ActivityKind::Slave && !a.master.empty()) problem(e, "only a SlaveActivity has a Master");
+  }
+
+  void read_properties(const XMLElement* e, ComponentSpec& c) {
+    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
+      if (is(f, "description")) continue;
+      PropertySetting p;
+      p.name = attr(f, "name");
+      p.where = loc(f);
+      if (p.name.empty()) {
+        problem(f, "a property needs a name");
+        continue;
+      }
+      if (is(f, "simple")) {
+        p.xml_type = attr(f, "type");
+        if (!simple_value(f, p.text)) continue;
+      } else if (is(f, "sequence") || (is(f, "struct") && attr(f, "type") == "array")) {
+        p.is_array = true;
+        p.xml_type = "array";
+        bool ok = true;
+        for (const XMLElement* item = f->FirstChildElement(); item; item = item->NextSiblingElement()) {
+          if (is(item, "description")) continue;
+          std::string text;
+          if (!simple_of(item, {"double", "float", "long", "short"}, "an array element", text)) { ok = false; continue; }
+          p.items.push_back(text);
+        }
+        if (!ok) continue;
+      } else {
+        problem(f, "a property is a <simple> or an array (<struct type=\"array\"> or <sequence>) of simples");
+        continue;
+      }
+      c.properties.push_back(std::move(p));
+    }
+  }
+
+  void read_ports(const XMLElement* e, ComponentSpec& c) {
+    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
+      if (is(f, "description")) continue;
+      PortSetting p;
+      p.port = attr(f, "name");
+      p.where = loc(f);
+      if (!simple_of(f, {"string"}, "a connection name", p.connection)) continue;
+      if (p.connection.empty()) {
+        problem(f, "empty connection name for port " + p.port);
+        continue;
+      }
+      c.ports.push_back(std::move(p));
+    }
+  }
+
+  DeploymentSpec& spec_;
+  std::vector<Problem>& problems_;
+  std::string file_;
+  std::set<std::string> open_;
+};
+
+}  // namespace
+
+DeploymentSpec read_deployment_file(const std::string& path, std::vector<Problem>& problems) {
+  DeploymentSpec spec;
+  Reader(spec, problems).read_file(path, nullptr);
+  return spec;
+}
+
+}  // namespace safedoor
