@@ -26,6 +26,25 @@ struct ActivitySpec {
   int cpu = -1;                 // CPU affinity; -1 for any
   std::string master;           // Slave: the instance whose activity runs this one
   double timeout_s = 0.0;       // EventDriven: run with timed_out() when nothing arrives for this long; 0 = never
+
+  static ActivitySpec periodic(double period_s, int priority = 0) {
+    ActivitySpec s;
+    s.period_s = period_s;
+    s.priority = priority;
+    return s;
+  }
+  static ActivitySpec event_driven(double timeout_s = 0.0) {
+    ActivitySpec s;
+    s.kind = ActivityKind::EventDriven;
+    s.timeout_s = timeout_s;
+    return s;
+  }
+  static ActivitySpec slave(std::string master = "") {
+    ActivitySpec s;
+    s.kind = ActivityKind::Slave;
+    s.master = std::move(master);
+    return s;
+  }
 };
 
 // Cycle timing, written by the activity's thread, read by anyone (relaxed atomics).

@@ -2,6 +2,7 @@
 // ConnPolicy structs named after their connection, and <simple name="Include"> of other files.
 #include <tinyxml2.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
@@ -55,8 +56,7 @@ class Reader {
     }
     tinyxml2::XMLDocument doc;
     if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
-      problems_.push_back({{path, doc.ErrorLineNum(), ""},
-                           std::string("XML is not well-formed: ") + doc.ErrorName() + ": " + clean(doc.ErrorStr())});
+      problems_.push_back({{path, doc.ErrorLineNum(), ""}, "XML is not well-formed: " + clean(doc)});
       return;
     }
     file_ = path;
@@ -71,11 +71,17 @@ class Reader {
   }
 
  private:
-  static std::string clean(const char* s) {
-    std::string out = s ? s : "";
-    for (char& c : out)
+  // tinyxml2's message without its "Error=... ErrorID=... Line number=N: " preamble, on one line.
+  static std::string clean(const tinyxml2::XMLDocument& doc) {
+    std::string detail = doc.ErrorStr() ? doc.ErrorStr() : "";
+    auto colon = detail.find(": ", detail.find("Line number="));
+    detail = colon == std::string::npos ? "" : detail.substr(colon + 2);
+    for (char& c : detail)
       if (c == '\n' || c == '\r') c = ' ';
-    return out;
+    std::string name = doc.ErrorName();
+    if (name.rfind("XML_ERROR_", 0) == 0) name = name.substr(10);
+    for (char& c : name) c = c == '_' ? ' ' : static_cast<char>(std::tolower(c));
+    return name + (detail.empty() ? "" : " (" + detail + ")");
   }
 
   SourceLocation loc(const XMLElement* e) const { return {file_, e ? e->GetLineNum() : 0, e ? tag_text(e) : ""}; }

@@ -1,0 +1,76 @@
+#include "test_components.hpp"
+
+#include <stdexcept>
+
+#include "runtime/factory.hpp"
+
+namespace safedoor::samples {
+
+Counter::Counter(const std::string& name) : Component(name) {
+  add_property("step", step_, "increment per cycle").range(-1000, 1000);
+  add_property("start_value", start_value_, "count after configure");
+  add_property("error_at", error_at_, "enter RunTimeError when the count reaches this (-1: never)");
+  add_property("throw_at", throw_at_, "throw from updateHook when the count reaches this (-1: never)");
+  add_property("refuse_configure", refuse_configure_, "configureHook refuses (for tests)");
+  add_property("direction", direction_, "direction of the vector output");
+  add_port(count_out_);
+  add_port(time_out_);
+  add_port(vector_out_);
+  add_operation("reset", [this](const std::vector<Value>&) { count_ = start_value_; return Value(count_); },
+                "set the count back to start_value; returns it");
+  add_operation("add", [this](const std::vector<Value>& a) {
+    const double* d = std::get_if<double>(&a[0]);
+    const int64_t* i = std::get_if<int64_t>(&a[0]);
+    if (!d && !i) throw std::invalid_argument("add(n): n must be a number");
+    count_ += d ? *d : static_cast<double>(*i);
+    return Value(count_);
+  }, "add n to the count; returns the new count", {{"n", "amount to add"}});
+}
+
+bool Counter::configureHook() {
+  if (refuse_configure_) return fail("refuse_configure is set");
+  count_ = start_value_;
+  error_cycles_ = 0;
+  return true;
+}
+
+void Counter::updateHook() {
+  count_ += static_cast<double>(step_);
+  count_out_.write(count_);
+  time_out_.write(time_s());
+  vector_out_.write(count_ * direction_);
+  if (throw_at_ >= 0 && count_ >= static_cast<double>(throw_at_)) throw std::runtime_error("count reached throw_at");
+  if (error_at_ >= 0 && count_ >= static_cast<double>(error_at_)) error("count reached error_at");
+}
+
+void Counter::errorHook() { ++error_cycles_; }
+
+void Counter::cleanupHook() { count_ = 0.0; }
+
+Adder::Adder(const std::string& name) : Component(name) {
+  add_property("gain", gain_, "factor applied to the sum").range(-1e6, 1e6);
+  add_event_port(a_);
+  add_port(b_);
+  add_port(vector_in_);
+  add_port(sum_);
+  add_port(vector_out_);
+  add_port(updates_out_);
+}
+
+void Adder::updateHook() {
+  double a = 0.0, b = 0.0;
+  a_.read(a);
+  b_.read(b);
+  sum_.write(gain_ * (a + b));
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  if (vector_in_.read(v) != FlowStatus::NoData) vector_out_.write(gain_ * v);
+  updates_out_.write(static_cast<double>(++updates_));
+}
+
+void register_test_components() {
+  auto& f = ComponentFactory::instance();
+  f.add<Counter>("Counter", "sample component: counts its cycles (test/components)");
+  f.add<Adder>("Adder", "sample component: adds two inputs (test/components)");
+}
+
+}  // namespace safedoor::samples

@@ -1,0 +1,56 @@
+// Small components for the runtime's tests and the sample deployment: a counter and an adder.
+#pragma once
+#include <Eigen/Dense>
+
+#include "runtime/component.hpp"
+
+namespace safedoor::samples {
+
+// Counts its cycles: `count` += `step` every update. Offers reset() and add(n).
+// `error_at` / `throw_at` make it enter RunTimeError / throw when the count reaches them (tests).
+class Counter : public Component {
+ public:
+  explicit Counter(const std::string& name);
+
+ protected:
+  bool configureHook() override;
+  void updateHook() override;
+  void errorHook() override;
+  void cleanupHook() override;
+
+ private:
+  int64_t step_ = 1;
+  double start_value_ = 0.0;
+  int64_t error_at_ = -1;
+  int64_t throw_at_ = -1;
+  bool refuse_configure_ = false;
+  Eigen::Vector3d direction_ = Eigen::Vector3d::UnitX();
+  double count_ = 0.0;
+  int64_t error_cycles_ = 0;
+  OutputPort<double> count_out_{"count", "the count after this cycle"};
+  OutputPort<double> time_out_{"time", "cycle time in seconds (simulated in lockstep)"};
+  OutputPort<Eigen::Vector3d> vector_out_{"vector", "count times direction"};
+};
+
+// sum = gain * (a + b); `a` is an event port, so an event-driven Adder runs when `a` receives data.
+class Adder : public Component {
+ public:
+  explicit Adder(const std::string& name);
+
+ protected:
+  void updateHook() override;
+
+ private:
+  double gain_ = 1.0;
+  int64_t updates_ = 0;
+  InputPort<double> a_{"a", "first addend"};
+  InputPort<double> b_{"b", "second addend"};
+  InputPort<Eigen::Vector3d> vector_in_{"vector_in", "a vector, passed through scaled by gain"};
+  OutputPort<double> sum_{"sum", "gain * (a + b)"};
+  OutputPort<Eigen::Vector3d> vector_out_{"vector_out", "gain * vector_in"};
+  OutputPort<double> updates_out_{"updates", "number of updates so far"};
+};
+
+void register_test_components();
+
+}  // namespace safedoor::samples

@@ -1,0 +1,172 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "runtime/activity.hpp"
+#include "runtime/lockstep_executor.hpp"
+#include "test_components.hpp"
+
+using namespace safedoor;
+
+namespace {
+// Records the order in which components run.
+struct Tracer : Component {
+  std::vector<std::string>* log;
+  Tracer(const std::string& n, std::vector<std::string>* l) : Component(n), log(l) {}
+  void updateHook() override { log->push_back(name() + "@" + std::to_string(time_s())); }
+};
+
+void run(Component& c) {
+  ASSERT_TRUE(c.configure());
+  ASSERT_TRUE(c.start());
+}
+}  // namespace
+
+TEST(Lockstep, PeriodicActivitiesRunAtTheirPeriodsInOrder) {
+  std::vector<std::string> log;
+  Tracer fast("fast", &log), slow("slow", &log);
+  run(fast);
+  run(slow);
+  ActivitySpec a = ActivitySpec::periodic(0.001);
+  ActivitySpec b = ActivitySpec::periodic(0.002);
+  Activity af(fast, a), as(slow, b);
+  LockstepExecutor ex;
+  ex.add(&af);
+  ex.add(&as);
+  std::string err;
+  ASSERT_TRUE(ex.step(0.004, err)) << err;
+  std::vector<std::string> expect = {"fast@0.000000", "slow@0.000000", "fast@0.001000", "fast@0.002000",
+                                     "slow@0.002000", "fast@0.003000", "fast@0.004000", "slow@0.004000"};
+  EXPECT_EQ(log, expect);
+  EXPECT_EQ(af.stats().cycles, 5u);
+  EXPECT_NEAR(ex.now_s(), 0.004, 1e-12);
+}
+
+TEST(Lockstep, HigherPriorityRunsFirstAtEqualTimes) {
+  std::vector<std::string> log;
+  Tracer low("low", &log), high("high", &log);
+  run(low);
+  run(high);
+  ActivitySpec sl = ActivitySpec::periodic(0.001);
+  ActivitySpec sh = ActivitySpec::periodic(0.001);
+  sh.priority = 90;
+  Activity al(low, sl), ah(high, sh);
+  LockstepExecutor ex;
+  ex.add(&al);
+  ex.add(&ah);
+  std::string err;
+  ASSERT_TRUE(ex.step(0.0, err));
+  EXPECT_EQ(log, (std::vector<std::string>{"high@0.000000", "low@0.000000"}));
+}
+
+TEST(Lockstep, SlavesRunInDeclaredOrderWithTheMastersTime) {
+  std::vector<std::string> log;
+  Tracer master("fri", &log), s1("trajectory", &log), s2("impedance", &log);
+  run(master);
+  run(s1);
+  run(s2);
+  Activity am(master, ActivitySpec::periodic(0.001));
+  ActivitySpec slave = ActivitySpec::slave();
+  Activity a1(s1, slave), a2(s2, slave);
+  am.add_slave(&a1);
+  am.add_slave(&a2);
+  a1.set_master(&am);
+  a2.set_master(&am);
+  LockstepExecutor ex;
+  ex.add(&am);
+  ex.add(&a1);  // ignored: run by the master
+  ex.add(&a2);
+  std::string err;
+  ASSERT_TRUE(ex.step(0.001, err));
+  EXPECT_EQ(log, (std::vector<std::string>{"fri@0.000000", "trajectory@0.000000", "impedance@0.000000",
+                                           "fri@0.001000", "trajectory@0.001000", "impedance@0.001000"}));
+}
+
+TEST(Lockstep, EventDrivenRunsWhenItsEventPortReceivesData) {
+  samples::Counter counter("counter");
+  samples::Adder adder("adder");
+  std::string err;
+  ASSERT_TRUE(counter.port("count")->connect_to(*adder.port("a"), ConnPolicy::data(), err));
+  ASSERT_TRUE(adder.port("sum")->connect_to(*adder.port("b"), ConnPolicy::data(), err));  // b is no event port
+  run(counter);
+  run(adder);
+  Activity ac(counter, ActivitySpec::periodic(0.01));
+  Activity aa(adder, ActivitySpec::event_driven());
+  adder.port("a")->set_trigger(&aa.trigger());
+  LockstepExecutor ex;
+  ex.add(&ac);
+  ex.add(&aa);
+  ASSERT_TRUE(ex.step(0.095, err)) << err;
+  EXPECT_EQ(ac.stats().cycles, 10u);
+  EXPECT_EQ(aa.stats().cycles, 10u);  // once per count, never re-triggered by its own sum
+}
+
+TEST(Lockstep, EventDrivenTimeoutFiresInSimulatedTime) {
+  samples::Adder adder("adder");
+  run(adder);
+  ActivitySpec s = ActivitySpec::event_driven();
+  s.timeout_s = 0.05;
+  Activity aa(adder, s);
+  LockstepExecutor ex;
+  ex.add(&aa);
+  std::string err;
+  ASSERT_TRUE(ex.step(0.2, err));
+  EXPECT_EQ(aa.stats().cycles, 4u);
+}
+
+TEST(RealTime, PeriodicThreadRunsAndRecordsTiming) {
+  samples::Counter c("c");
+  run(c);
+  Activity a(c, ActivitySpec::periodic(0.001));
+  a.start_thread();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  a.stop_thread();
+  ActivityStats s = a.stats();
+  EXPECT_GT(s.cycles, 5u);  // a loaded machine may run fewer than 50; it must run
+  EXPECT_GE(s.max_s, s.mean_s);
+  EXPECT_GT(s.mean_s, 0.0);
+}
+
+TEST(RealTime, RefusedRealTimeSchedulingStillRuns) {
+  samples::Counter c("c");
+  run(c);
+  ActivitySpec s = ActivitySpec::periodic(0.001);
+  s.scheduler = "ORO_SCHED_RT";
+  s.priority = 80;
+  Activity a(c, s);
+  a.start_thread();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  a.stop_thread();
+  EXPECT_GT(a.stats().cycles, 0u);  // granted or not (root may get it), the activity runs
+}
+
+TEST(RealTime, OperationRunsInTheComponentsThread) {
+  samples::Counter c("c");
+  ASSERT_TRUE(c.set_property_text("step", "0"));
+  run(c);
+  Activity a(c, ActivitySpec::periodic(0.001));
+  a.start_thread();
+  Value v = c.call("add", {Value(5.0)});
+  a.stop_thread();
+  EXPECT_EQ(std::get<double>(v), 5.0);
+}
+
+TEST(RealTime, EventDrivenThreadWakesOnPortData) {
+  samples::Counter counter("counter");
+  samples::Adder adder("adder");
+  std::string err;
+  ASSERT_TRUE(counter.port("count")->connect_to(*adder.port("a"), ConnPolicy::data(), err));
+  run(counter);
+  run(adder);
+  Activity ac(counter, ActivitySpec::periodic(0.002));
+  Activity aa(adder, ActivitySpec::event_driven());
+  adder.port("a")->set_trigger(&aa.trigger());
+  aa.start_thread();
+  ac.start_thread();
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  ac.stop_thread();
+  aa.stop_thread();
+  EXPECT_GT(aa.stats().cycles, 3u);
+  EXPECT_LE(aa.stats().cycles, ac.stats().cycles + 1);
+}

@@ -1,0 +1,202 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "runtime/deployment.hpp"
+#include "test_components.hpp"
+
+using namespace safedoor;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Registered : ::testing::Environment {
+  void SetUp() override { samples::register_test_components(); }
+};
+const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new Registered);
+
+std::string sample() { return std::string(SAFEDOOR_SOURCE_DIR) + "/deployment/sample_counter.xml"; }
+
+// Writes files into a fresh temporary folder and returns its path.
+fs::path write_files(const std::map<std::string, std::string>& files) {
+  static int n = 0;
+  fs::path dir = fs::temp_directory_path() / ("safedoor_deployer_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+  fs::create_directories(dir);
+  for (auto& [name, text] : files) std::ofstream(dir / name) << text;
+  return dir;
+}
+
+std::string counter(const std::string& name, const std::string& inner) {
+  return "  <struct name=\"" + name + "\" type=\"Counter\">\n" + inner + "  </struct>\n";
+}
+const std::string kPeriodic =
+    "    <struct name=\"Activity\" type=\"PeriodicActivity\">\n"
+    "      <simple name=\"Period\" type=\"double\"><value>0.001</value></simple>\n"
+    "    </struct>\n";
+
+std::vector<std::string> problems_of(const fs::path& file, const std::vector<Override>& overrides = {}) {
+  try {
+    Deployment::load(file.string(), overrides, RunMode::Lockstep);
+  } catch (const DeploymentError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST(Deployer, SampleDeploymentRunsInLockstep) {
+  auto d = Deployment::load(sample(), {}, RunMode::Lockstep);
+  ASSERT_TRUE(d->apply_auto());
+  ASSERT_TRUE(d->step(1.0));
+  HostMatrix m;
+  FlowStatus fs;
+  std::string err;
+  ASSERT_TRUE(d->find("Counter")->port("count")->host_read(m, fs, err));
+  EXPECT_EQ(m(0, 0), 1001.0);  // cycles at t = 0, 0.001, ..., 1.000
+  ASSERT_TRUE(d->find("Doubler")->port("sum")->host_read(m, fs, err));
+  EXPECT_EQ(m(0, 0), 2002.0);  // the slave ran after its master in every cycle
+  ASSERT_TRUE(d->find("Listener")->port("updates")->host_read(m, fs, err));
+  EXPECT_EQ(m(0, 0), 1001.0);  // woken once per sum
+  ASSERT_EQ(d->connections().size(), 3u);
+  EXPECT_EQ(d->connections()[2].name, "sums");
+  EXPECT_EQ(d->connections()[2].policy.type, ConnType::CircularBuffer);
+  EXPECT_EQ(d->connections()[2].policy.size, 16u);
+  ASSERT_TRUE(d->stop());
+  ASSERT_TRUE(d->cleanup());
+  EXPECT_EQ(d->find("Counter")->state(), TaskState::PreOperational);
+}
+
+TEST(Deployer, OverridesApplyAfterTheFile) {
+  auto d = Deployment::load(sample(), {{"Counter.step", "3"}, {"Doubler.gain", "0.5"}}, RunMode::Lockstep);
+  EXPECT_EQ(d->find("Counter")->property("step")->get_text(), "3");
+  EXPECT_EQ(d->find("Doubler")->property("gain")->get_text(), "0.5");
+}
+
+TEST(Deployer, BadOverridesNameTheOption) {
+  auto p = problems_of(sample(), {{"Counter.step", "fast"}, {"Nobody.step", "1"}, {"Counter.speed", "1"}});
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[0], "--set:0: Counter.step=fast: Counter.step: 'fast' is not an integer");
+  EXPECT_NE(p[1].find("no component instance 'Nobody'"), std::string::npos) << p[1];
+  EXPECT_NE(p[2].find("Counter has no property 'speed'"), std::string::npos) << p[2];
+}
+
+TEST(Deployer, IncludeReadsRelativeToTheIncludingFile) {
+  fs::path dir = write_files({
+      {"main.xml", "<properties>\n  <simple name=\"Include\" type=\"string\"><value>sub/part.xml</value></simple>\n</properties>\n"},
+  });
+  fs::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "part.xml") << "<properties>\n" << counter("C", kPeriodic) << "</properties>\n";
+  auto d = Deployment::load((dir / "main.xml").string(), {}, RunMode::Lockstep);
+  ASSERT_NE(d->find("C"), nullptr);
+}
+
+// One malformed file per row: each must give its own message at the right line.
+struct Malformed {
+  const char* what;
+  std::string xml;
+  int line;
+  const char* message;
+};
+
+class DeployerRejects : public ::testing::TestWithParam<Malformed> {};
+
+TEST_P(DeployerRejects, WithFileLineAndElement) {
+  const Malformed& m = GetParam();
+  fs::path dir = write_files({{"bad.xml", m.xml}});
+  auto p = problems_of(dir / "bad.xml");
+  ASSERT_FALSE(p.empty()) << m.what << ": accepted";
+  std::string where = (dir / "bad.xml").string() + ":" + std::to_string(m.line) + ":";
+  bool found = false;
+  for (auto& s : p) found = found || (s.rfind(where, 0) == 0 && s.find(m.message) != std::string::npos);
+  EXPECT_TRUE(found) << m.what << ": expected '" << where << " ... " << m.message << "', got:\n" << ::testing::PrintToString(p);
+}
+
+const std::string H = "<properties>\n";  // line 1
+const std::string T = "</properties>\n";
+
+INSTANTIATE_TEST_SUITE_P(Table, DeployerRejects, ::testing::Values(
+    Malformed{"not well-formed", H + "  <struct name=\"C\" type=\"Counter\">\n  </strct>\n" + T, 2, "XML is not well-formed: mismatched element"},
+    Malformed{"wrong root", "<deployment>\n</deployment>\n", 1, "root element must be <properties>"},
+    Malformed{"unknown type", H + "  <struct name=\"C\" type=\"Countr\">\n  </struct>\n" + T, 2, "unknown component type 'Countr'"},
+    Malformed{"unknown property", H + counter("C", kPeriodic + "    <struct name=\"Properties\" type=\"PropertyBag\">\n      <simple name=\"stepp\" type=\"long\"><value>1</value></simple>\n    </struct>\n") + T, 7, "unknown property 'stepp'"},
+    Malformed{"wrong value type", H + counter("C", kPeriodic + "    <struct name=\"Properties\" type=\"PropertyBag\">\n      <simple name=\"step\" type=\"string\"><value>1</value></simple>\n    </struct>\n") + T, 7, "wrong value type for property 'step'"},
+    Malformed{"out of range", H + counter("C", kPeriodic + "    <struct name=\"Properties\" type=\"PropertyBag\">\n      <simple name=\"step\" type=\"long\"><value>5000</value></simple>\n    </struct>\n") + T, 7, "out of range [-1000, 1000]"},
+    Malformed{"unparsable value", H + counter("C", kPeriodic + "    <struct name=\"Properties\" type=\"PropertyBag\">\n      <simple name=\"start_value\" type=\"double\"><value>fast</value></simple>\n    </struct>\n") + T, 7, "'fast' is not a number"},
+    Malformed{"unknown port", H + counter("C", kPeriodic + "    <struct name=\"Ports\" type=\"PropertyBag\">\n      <simple name=\"cnt\" type=\"string\"><value>x</value></simple>\n    </struct>\n") + T, 7, "unknown port 'cnt'"},
+    Malformed{"no writer", H + "  <struct name=\"A\" type=\"Adder\">\n    <struct name=\"Ports\" type=\"PropertyBag\">\n      <simple name=\"a\" type=\"string\"><value>x</value></simple>\n    </struct>\n  </struct>\n" + T, 4, "connection 'x' has no writer"},
+    Malformed{"two writers", H + counter("C1", "    <struct name=\"Ports\" type=\"PropertyBag\">\n      <simple name=\"count\" type=\"string\"><value>x</value></simple>\n    </struct>\n") + counter("C2", "    <struct name=\"Ports\" type=\"PropertyBag\">\n      <simple name=\"count\" type=\"string\"><value>x</value></simple>\n    </struct>\n") + T, 9, "connection 'x' has two writers: C2.count and C1.count"},
+    Malformed{"port type mismatch", H + counter("C", "    <struct name=\"Ports\" type=\"PropertyBag\">\n      <simple name=\"vector\" type=\"string\"><value>x</value></simple>\n    </struct>\n") + "  <struct name=\"A\" type=\"Adder\">\n    <struct name=\"Ports\" type=\"PropertyBag\">\n      <simple name=\"a\" type=\"string\"><value>x</value></simple>\n    </struct>\n  </struct>\n" + T, 9, "port type mismatch on connection 'x': C.vector is Vector3 but A.a is double"},
+    Malformed{"unknown master", H + counter("C", "    <struct name=\"Activity\" type=\"SlaveActivity\">\n      <simple name=\"Master\" type=\"string\"><value>FRI</value></simple>\n    </struct>\n") + T, 3, "unknown master 'FRI'"},
+    Malformed{"slave cycle", H + counter("A", "    <struct name=\"Activity\" type=\"SlaveActivity\">\n      <simple name=\"Master\" type=\"string\"><value>B</value></simple>\n    </struct>\n") + counter("B", "    <struct name=\"Activity\" type=\"SlaveActivity\">\n      <simple name=\"Master\" type=\"string\"><value>A</value></simple>\n    </struct>\n") + T, 8, "cycle in the slave order"},
+    Malformed{"missing include", H + "  <simple name=\"Include\" type=\"string\"><value>nowhere.xml</value></simple>\n" + T, 2, "include file not found"},
+    Malformed{"duplicate instance", H + counter("C", kPeriodic) + counter("C", kPeriodic) + T, 7, "duplicate instance name 'C'"},
+    Malformed{"bad period", H + counter("C", "    <struct name=\"Activity\" type=\"PeriodicActivity\">\n      <simple name=\"Period\" type=\"double\"><value>-1</value></simple>\n    </struct>\n") + T, 4, "out of range (0, 10]"},
+    Malformed{"unknown activity type", H + counter("C", "    <struct name=\"Activity\" type=\"Thread\">\n    </struct>\n") + T, 3, "unknown activity type 'Thread'"},
+    Malformed{"simple without value", H + counter("C", "    <simple name=\"AutoConf\" type=\"boolean\"></simple>\n") + T, 3, "a <simple> needs a <value>"},
+    Malformed{"bad ConnPolicy", H + "  <struct name=\"x\" type=\"ConnPolicy\">\n    <simple name=\"type\" type=\"short\"><value>7</value></simple>\n  </struct>\n" + T, 3, "unknown connection type '7'"},
+    Malformed{"policy for nothing", H + "  <struct name=\"x\" type=\"ConnPolicy\">\n  </struct>\n" + T, 2, "names no connection"},
+    Malformed{"unclosed attribute", H + "  <struct name=\"C type=\"Counter\">\n  </struct>\n" + T, 2, "XML is not well-formed"}),
+    [](const ::testing::TestParamInfo<Malformed>& info) {
+      std::string n = info.param.what;
+      for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+      return n;
+    });
+
+TEST(Deployer, EveryProblemIsReportedAtOnce) {
+  fs::path dir = write_files({{"bad.xml", H + "  <struct name=\"A\" type=\"Nope\">\n  </struct>\n" +
+                                              counter("C", kPeriodic + "    <simple name=\"AutoStart\" type=\"string\"><value>1</value></simple>\n") +
+                                              "  <simple name=\"Include\" type=\"string\"><value>gone.xml</value></simple>\n" + T}});
+  auto p = problems_of(dir / "bad.xml");
+  EXPECT_EQ(p.size(), 3u) << ::testing::PrintToString(p);
+}
+
+TEST(Deployer, IncludedFileProblemsNameThatFile) {
+  fs::path dir = write_files({{"main.xml", H + "  <simple name=\"Include\" type=\"string\"><value>part.xml</value></simple>\n" + T},
+                              {"part.xml", H + "\n\n  <struct name=\"C\" type=\"Nope\">\n  </struct>\n" + T}});
+  auto p = problems_of(dir / "main.xml");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].rfind((dir / "part.xml").string() + ":4:", 0), 0u) << p[0];
+}
+
+TEST(Deployer, IncludeCycleIsAnError) {
+  fs::path dir = write_files({{"a.xml", H + "  <simple name=\"Include\" type=\"string\"><value>b.xml</value></simple>\n" + T},
+                              {"b.xml", H + "  <simple name=\"Include\" type=\"string\"><value>a.xml</value></simple>\n" + T}});
+  auto p = problems_of(dir / "a.xml");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("include cycle"), std::string::npos) << p[0];
+}
+
+TEST(Deployer, LockstepRunsAreDeterministic) {
+  auto trace = [] {
+    auto d = Deployment::load(sample(), {}, RunMode::Lockstep);
+    EXPECT_TRUE(d->apply_auto());
+    std::vector<double> out;
+    HostMatrix m;
+    FlowStatus fs;
+    std::string err;
+    for (int i = 0; i < 200; ++i) {
+      EXPECT_TRUE(d->step(0.0037));
+      for (const char* port : {"sum", "updates"}) {
+        d->find("Listener")->port(port)->host_read(m, fs, err);
+        out.push_back(m.size() ? m(0, 0) : -1);
+      }
+      d->find("Counter")->port("time")->host_read(m, fs, err);
+      out.push_back(m(0, 0));
+    }
+    return out;
+  };
+  EXPECT_EQ(trace(), trace());
+}
+
+TEST(Deployer, RealTimeRunStartsThreadsAndStopsCleanly) {
+  auto d = Deployment::load(sample(), {}, RunMode::RealTime);
+  ASSERT_TRUE(d->apply_auto());
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(d->stop());
+  ASSERT_TRUE(d->cleanup());
+  EXPECT_GT(d->activities()[0]->stats().cycles, 5u);
+  EXPECT_FALSE(d->step(0.1));  // lockstep only
+}

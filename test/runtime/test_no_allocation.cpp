@@ -1,0 +1,64 @@
+// After configure, writing and reading fixed-size samples must not touch the heap.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "runtime/deployment.hpp"
+#include "test_components.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace safedoor;
+
+namespace {
+struct Owner : Component {
+  explicit Owner(const std::string& n) : Component(n) {}
+  using Component::add_port;
+};
+}  // namespace
+
+TEST(NoAllocation, WriteAndReadOfFixedSizeSamples) {
+  Owner w("w"), r("r");
+  using Jac = Eigen::Matrix<double, 6, 7>;
+  OutputPort<Jac> out("jacobian");
+  InputPort<Jac> in_data("d"), in_buf("b"), in_circ("c");
+  w.add_port(out);
+  r.add_port(in_data);
+  r.add_port(in_buf);
+  r.add_port(in_circ);
+  std::string err;
+  ASSERT_TRUE(out.connect_to(in_data, ConnPolicy::data(), err));
+  ASSERT_TRUE(out.connect_to(in_buf, ConnPolicy::buffer(8), err));
+  ASSERT_TRUE(out.connect_to(in_circ, ConnPolicy::circular(8), err));
+  Jac j = Jac::Random(), got;
+  long before = g_allocations.load();
+  for (int i = 0; i < 10000; ++i) {
+    out.write(j);
+    in_data.read(got);
+    if (i % 3 == 0) in_buf.read(got);
+    in_circ.read(got);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+TEST(NoAllocation, LockstepCyclesOfTheSampleDeployment) {
+  samples::register_test_components();
+  auto d = Deployment::load(std::string(SAFEDOOR_SOURCE_DIR) + "/deployment/sample_counter.xml", {}, RunMode::Lockstep);
+  ASSERT_TRUE(d->apply_auto());
+  ASSERT_TRUE(d->step(0.01));  // warm up
+  long before = g_allocations.load();
+  ASSERT_TRUE(d->step(1.0));
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
