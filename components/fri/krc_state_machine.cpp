@@ -1,0 +1,139 @@
+#include "fri/krc_state_machine.hpp"
+
+namespace safedoor::fri {
+namespace {
+
+// An out-of-range value (someone's static_cast of the wire's 0xFFFF) must not pass as >= OK.
+bool commanding_allowed(FriQuality q) noexcept {
+  return q == FriQuality::Ok || q == FriQuality::Perfect;
+}
+
+bool unacceptable(FriQuality q) noexcept {
+  return q != FriQuality::Bad && !commanding_allowed(q);
+}
+
+}  // namespace
+
+const char* to_string(KrcTransition t) noexcept {
+  switch (t) {
+    case KrcTransition::None: return "none";
+    case KrcTransition::EnteredCommand: return "entered command mode";
+    case KrcTransition::StartRefused: return "command mode refused: quality below OK";
+    case KrcTransition::MonitorRequested: return "returned to monitor mode on request";
+    case KrcTransition::FellBackQuality: return "fell back to monitor mode: quality UNACCEPTABLE";
+    case KrcTransition::FellBackTimeout: return "fell back to monitor mode: commands stopped";
+  }
+  return "unknown transition";
+}
+
+void KrcFriStateMachine::on_command(const FriCommand& cmd) noexcept {
+  remote_bit_ = (cmd.krl.bool_data & kKrlHandshakeBit) != 0;
+  remote_request_ = cmd.krl.int_data[0];
+}
+
+KrcTransition KrcFriStateMachine::update(FriQuality quality, bool commands_fresh) noexcept {
+  last_ = KrcTransition::None;
+
+  if (ack_ && !remote_bit_) {
+    ack_ = false;  // step 4: the remote has seen the acknowledge
+  } else if (!ack_ && remote_bit_) {
+    ack_ = true;   // step 2: execute the request once, whatever its outcome
+    if (remote_request_ == kKrlRequestCommandMode && state_ != FriState::Command) {
+      if (commanding_allowed(quality)) {
+        state_ = FriState::Command;
+        stale_cycles_ = 0;
+        last_ = KrcTransition::EnteredCommand;
+      } else {
+        last_ = KrcTransition::StartRefused;
+      }
+    } else if (remote_request_ == kKrlRequestMonitorMode && state_ == FriState::Command) {
+      state_ = FriState::Monitor;
+      last_ = KrcTransition::MonitorRequested;
+    }
+  }
+
+  if (state_ == FriState::Command && last_ == KrcTransition::None) {
+    stale_cycles_ = commands_fresh ? 0 : stale_cycles_ + 1;
+    if (unacceptable(quality)) {
+      state_ = FriState::Monitor;
+      last_ = KrcTransition::FellBackQuality;
+    } else if (stale_cycles_ >= config_.command_timeout_cycles) {
+      state_ = FriState::Monitor;
+      last_ = KrcTransition::FellBackTimeout;
+    }
+  }
+  return last_;
+}
+
+KrlData KrcFriStateMachine::krl_out() const noexcept {
+  KrlData k;
+  if (ack_) k.bool_data |= kKrlHandshakeBit;
+  return k;
+}
+
+FriCommand monitor_mode_mirror(const FriMeasurement& m) noexcept {
+  FriCommand c;
+  c.refl_seq_count = m.send_seq_count;
+  switch (m.robot.control) {
+    case ControlScheme::Position:
+      c.cmd_flags = kFlagJntPos;
+      c.jnt_pos = m.cmd_jnt_pos + m.cmd_jnt_pos_fri_offset;
+      break;
+    case ControlScheme::JntImp:
+      c.cmd_flags = kFlagJntPos | kFlagJntTrq | kFlagJntStiff | kFlagJntDamp;
+      c.jnt_pos = m.cmd_jnt_pos + m.cmd_jnt_pos_fri_offset;
+      c.jnt_damping.setConstant(0.7);
+      break;
+    case ControlScheme::CartImp:
+      c.cmd_flags = kFlagCartPos | kFlagTcpFT | kFlagCartStiff | kFlagCartDamp;
+      c.jnt_pos = m.cmd_jnt_pos + m.cmd_jnt_pos_fri_offset;
+      c.cart_pos = m.msr_cart_pos;
+      c.cart_damping.setConstant(0.7);
+      break;
+    case ControlScheme::Other:
+      c.jnt_pos = m.cmd_jnt_pos + m.cmd_jnt_pos_fri_offset;
+      break;
+  }
+  return c;
+}
+
+bool RemoteModeRequester::start(std::int32_t request) noexcept {
+  if (busy()) return false;
+  request_ = request;
+  outcome_ = Outcome::Pending;
+  phase_ = krc_ack_seen_ ? Phase::WaitKrcIdle : Phase::Raised;
+  return true;
+}
+
+void RemoteModeRequester::observe(const FriMeasurement& m) noexcept {
+  const bool ack = (m.krl.bool_data & kKrlHandshakeBit) != 0;
+  switch (phase_) {
+    case Phase::Idle: break;
+    case Phase::WaitKrcIdle:
+      if (!ack) phase_ = Phase::Raised;
+      break;
+    case Phase::Raised:
+      if (ack) {
+        const FriState wanted =
+            request_ == kKrlRequestCommandMode ? FriState::Command : FriState::Monitor;
+        outcome_ = m.intf.state == wanted ? Outcome::Accepted : Outcome::Refused;
+        phase_ = Phase::Lowered;
+      }
+      break;
+    case Phase::Lowered:
+      if (!ack) phase_ = Phase::Idle;
+      break;
+  }
+  krc_ack_seen_ = ack;
+}
+
+void RemoteModeRequester::fill(KrlData& out) const noexcept {
+  if (phase_ == Phase::Raised) {
+    out.int_data[0] = request_;
+    out.bool_data |= kKrlHandshakeBit;
+  } else {
+    out.bool_data &= static_cast<std::uint16_t>(~kKrlHandshakeBit);
+  }
+}
+
+}  // namespace safedoor::fri

@@ -1,0 +1,123 @@
+// FRI state logic on both ends of the link, as plain values with no I/O.
+//
+// Mode switching follows the RCPRG KRL script (fri-1.0-wire.md, "KRL data"):
+//   1. the remote writes the request in intData[0] (1 = command mode, 2 = monitor mode) and raises
+//      bit 0 of its boolData;
+//   2. the KRC executes it (FRISTART / FRISTOP) and raises bit 0 of the measurement's boolData;
+//   3. the remote sees the acknowledge and clears its bit;
+//   4. the KRC sees the bit cleared and clears its acknowledge.
+// A refused FRISTART is acknowledged too: the remote learns the outcome from intf.state.
+#pragma once
+
+#include "fri/fri_types.hpp"
+
+#include <cstdint>
+
+namespace safedoor::fri {
+
+inline constexpr std::int32_t kKrlRequestCommandMode = 1;
+inline constexpr std::int32_t kKrlRequestMonitorMode = 2;
+inline constexpr std::uint16_t kKrlHandshakeBit = 0x0001;  // boolData bit 0, both directions
+
+// What one KrcFriStateMachine::update() did.
+enum class KrcTransition : std::uint8_t {
+  None,
+  EnteredCommand,       // FRISTART accepted: quality was >= OK
+  StartRefused,         // FRISTART refused: quality below OK; stays in monitor
+  MonitorRequested,     // FRISTOP on request: command -> monitor
+  FellBackQuality,      // command -> monitor because quality became UNACCEPTABLE
+  FellBackTimeout,      // command -> monitor because commands stopped arriving
+};
+
+const char* to_string(KrcTransition t) noexcept;
+
+// The KRC side. Per cycle: on_command() for each command received (if any), then
+// update(quality, commands_fresh), then krl_out() into the outgoing measurement.
+class KrcFriStateMachine {
+ public:
+  struct Config {
+    // Consecutive cycles without a fresh command, in command mode, before falling back.
+    int command_timeout_cycles = 5;
+  };
+
+  KrcFriStateMachine() noexcept : KrcFriStateMachine(Config{}) {}
+  explicit KrcFriStateMachine(const Config& config) noexcept : config_(config) {}
+
+  // Records the command's KRL request (intData[0] and boolData bit 0) for the next update().
+  void on_command(const FriCommand& cmd) noexcept;
+
+  // `commands_fresh`: a command answering this cycle's measurement arrived in time.
+  KrcTransition update(FriQuality quality, bool commands_fresh) noexcept;
+
+  FriState state() const noexcept { return state_; }
+  KrcTransition last_transition() const noexcept { return last_; }
+  // True for the cycle in which command mode was lost to a fault (not to a request). Either way
+  // leaving command mode is the emulator's cue to hold the arm where it is.
+  bool fell_back() const noexcept {
+    return last_ == KrcTransition::FellBackQuality || last_ == KrcTransition::FellBackTimeout;
+  }
+  bool left_command() const noexcept {
+    return fell_back() || last_ == KrcTransition::MonitorRequested;
+  }
+
+  // The KRC's KRL block for the outgoing measurement: the acknowledge bit, nothing else.
+  KrlData krl_out() const noexcept;
+
+  void reset() noexcept { *this = KrcFriStateMachine(config_); }
+
+ private:
+  Config config_;
+  FriState state_ = FriState::Monitor;
+  KrcTransition last_ = KrcTransition::None;
+  bool remote_bit_ = false;
+  std::int32_t remote_request_ = 0;
+  bool ack_ = false;
+  int stale_cycles_ = 0;
+};
+
+// Remote side: the command a KUKA remote must send outside command mode (or with drives off),
+// mirroring the robot so the KRC accepts a later FRISTART:
+//   jntPos = cmdJntPos + cmdJntPosFriOffset in every scheme, and the flags of the current one:
+//   OTHER     none
+//   POSITION  JNTPOS
+//   JNT_IMP   JNTPOS | JNTTRQ | JNTSTIFF | JNTDAMP, zero torque, stiffness 0, damping 0.7
+//   CART_IMP  CARTPOS | TCPFT | CARTSTIFF | CARTDAMP, cartPos = msrCartPos, zero wrench,
+//             stiffness 0, damping 0.7
+// (stiffness and damping values as RCPRG's FRIComponent sends them; the KRC ignores them in
+// monitor mode). refl_seq_count is set; send_seq_count and krl are the caller's.
+FriCommand monitor_mode_mirror(const FriMeasurement& msr) noexcept;
+
+// Remote side of the handshake, over successive measurements. Per cycle: observe() the received
+// measurement, then fill() the outgoing command's KrlData.
+class RemoteModeRequester {
+ public:
+  enum class Outcome : std::uint8_t { None, Pending, Accepted, Refused };
+
+  // Starts a handshake; false (and nothing changes) while one is in progress.
+  bool request_command_mode() noexcept { return start(kKrlRequestCommandMode); }
+  bool request_monitor_mode() noexcept { return start(kKrlRequestMonitorMode); }
+
+  void observe(const FriMeasurement& msr) noexcept;
+  void fill(KrlData& out) const noexcept;  // touches intData[0] and boolData bit 0 only
+
+  bool busy() const noexcept { return phase_ != Phase::Idle; }
+  // Of the last handshake: Accepted when intf.state matched the request at the acknowledge.
+  Outcome outcome() const noexcept { return outcome_; }
+
+ private:
+  enum class Phase : std::uint8_t {
+    Idle,
+    WaitKrcIdle,  // a previous acknowledge is still up: raising now would be mistaken for it
+    Raised,
+    Lowered,      // acknowledged; waiting for the KRC to clear its bit
+  };
+
+  bool start(std::int32_t request) noexcept;
+
+  Phase phase_ = Phase::Idle;
+  Outcome outcome_ = Outcome::None;
+  std::int32_t request_ = 0;
+  bool krc_ack_seen_ = true;  // until a measurement says otherwise, assume it may be up
+};
+
+}  // namespace safedoor::fri

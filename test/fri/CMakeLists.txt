@@ -1,0 +1,4 @@
+# The FRI wire layer: codec and sequence counters, link quality, FRI state logic.
+safedoor_add_gtest(test_fri_codec
+  SOURCES test_fri_codec.cpp test_link_quality.cpp test_krc_state_machine.cpp
+  LIBS safedoor_fri_codec)
