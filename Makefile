@@ -1,0 +1,63 @@
+# safedoor: `make demo` and `make test` set up what is missing, build, and run.
+# Set-up installs Debian packages with apt-get (only those missing), creates .venv with numpy, pytest,
+# matplotlib and the safedoor package (editable, with its compiled extension). A second run does nothing again.
+
+APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev liborocos-kdl-dev liburdfdom-dev liburdfdom-tools \
+                libmujoco-dev libqhull-dev pybind11-dev libtinyxml2-dev libgtest-dev libxml2-utils
+PYTHON ?= python3
+VENV := .venv
+VPY := $(CURDIR)/$(VENV)/bin/python
+BUILD := build
+JOBS ?= 2
+STAMP_APT := $(VENV)/.apt-ok
+STAMP_PY := $(VENV)/.python-ok
+
+.PHONY: all setup build test test-cpp test-python test-sanitize demo bench clean
+
+all: build
+
+setup: $(STAMP_APT) $(STAMP_PY)
+
+$(STAMP_APT):
+	@missing=$$(for p in $(APT_PACKAGES); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "setup: installing Debian packages:" $$missing; \
+	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+	@mkdir -p $(VENV) && touch $@
+
+$(STAMP_PY): python/pyproject.toml | $(STAMP_APT)
+	@test -x $(VPY) || $(PYTHON) -m venv $(VENV)
+	$(VPY) -m pip install -q --upgrade pip "setuptools>=64" wheel
+	$(VPY) -m pip install -q numpy pytest matplotlib "pybind11>=2.12"
+	$(VPY) -m pip install -q --no-deps --no-build-isolation -e python
+	@touch $@
+
+$(BUILD)/CMakeCache.txt: | setup
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(VPY)
+
+build: setup $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j$(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure
+
+test-cpp: build
+	cd $(BUILD) && ctest --output-on-failure -E pytest
+
+test-python: build
+	$(VPY) -m pytest -q test/python
+
+# The C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer (the Python module is left out:
+# the interpreter is not built with ASan).
+test-sanitize: setup
+	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSAFEDOOR_SANITIZE=ON -DSAFEDOOR_PYTHON=OFF
+	cmake --build $(BUILD)-asan -j$(JOBS)
+	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure
+
+demo: build
+	$(VENV)/bin/safedoor-deploy deployment/sample_counter.xml --lockstep --duration 2
+
+clean:
+	rm -rf $(BUILD) $(BUILD)-asan

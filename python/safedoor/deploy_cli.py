@@ -1,0 +1,100 @@
+"""safedoor-deploy: run a deployment file, in real time (default) or lockstep, or list component types."""
+from __future__ import annotations
+
+import signal
+import sys
+import time
+
+from safedoor.cli import OneLineParser, fail
+
+PROG = "safedoor-deploy"
+
+
+def _parse_set(text: str) -> tuple[str, str]:
+    key, sep, value = text.partition("=")
+    if not sep or "." not in key or not key.split(".", 1)[0] or not key.split(".", 1)[1]:
+        fail(PROG, f"--set {text}: expected Instance.property=value")
+    return key, value
+
+
+def _summary(d, wall_s: float) -> int:
+    mode = "lockstep" if d.lockstep else "real time"
+    print(f"{d.path}: ran {mode}" + (f", {d.time:.3f} s simulated" if d.lockstep else "") + f" in {wall_s:.3f} s wall")
+    status = 0
+    for name in d.components:
+        c = d[name]
+        line = f"  {name} ({c.type}): {c.state}"
+        stats = c.activity_stats
+        if stats:
+            line += (f", {c.activity_kind} {stats['cycles']} cycles, mean {stats['mean_s'] * 1e6:.1f} us,"
+                     f" max {stats['max_s'] * 1e6:.1f} us, {stats['overruns']} overruns")
+        if c.state in ("RunTimeError", "Exception"):
+            line += f": {c.message}"
+            status = 1
+        print(line)
+    return status
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = OneLineParser(prog=PROG, description="Run a safedoor deployment file (Orocos cpf format).")
+    p.add_argument("file", nargs="?", help="deployment XML file")
+    p.add_argument("--set", action="append", default=[], metavar="INSTANCE.PROPERTY=VALUE",
+                   help="override a property (repeatable)")
+    p.add_argument("--lockstep", action="store_true", help="simulated time, as fast as possible (needs --duration)")
+    p.add_argument("--duration", type=float, metavar="S", help="run for S seconds (simulated with --lockstep)")
+    p.add_argument("--list", action="store_true", help="list every component type with its interface and exit")
+    args = p.parse_args(argv)
+
+    import safedoor  # after parsing, so that --help works even without the extension
+
+    if args.list:
+        print(safedoor.describe_component_types(), end="")
+        return 0
+    if not args.file:
+        fail(PROG, "a deployment file is required (or --list)")
+    if args.duration is not None and not args.duration > 0:
+        fail(PROG, f"--duration {args.duration}: must be > 0")
+    if args.lockstep and args.duration is None:
+        fail(PROG, "--lockstep needs --duration S")
+    overrides = dict(_parse_set(s) for s in args.set)
+
+    try:
+        d = safedoor.Deployment.load(args.file, overrides=overrides, lockstep=args.lockstep)
+    except safedoor.DeploymentError as e:
+        for line in e.problems:
+            print(line, file=sys.stderr)
+        return 2
+
+    stop = {"requested": False}
+
+    def on_signal(signum, _frame):
+        stop["requested"] = True
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    t0 = time.monotonic()
+    try:
+        d.apply_auto()
+        if args.lockstep:
+            remaining = args.duration
+            while remaining > 1e-12 and not stop["requested"]:
+                chunk = min(remaining, 0.1)
+                d.step(chunk)
+                remaining -= chunk
+        else:
+            deadline = None if args.duration is None else t0 + args.duration
+            while not stop["requested"] and (deadline is None or time.monotonic() < deadline):
+                time.sleep(0.01)
+    except RuntimeError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        d.close()
+        return 2
+    wall = time.monotonic() - t0
+    d.stop()
+    status = _summary(d, wall)
+    d.cleanup()
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

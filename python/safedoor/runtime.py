@@ -1,0 +1,216 @@
+"""Pythonic views over the C++ runtime (safedoor._core): deployments, components, properties, ports, operations."""
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from safedoor import _core
+
+
+def component_types() -> list[str]:
+    """Names of every registered component type."""
+    return list(_core.component_types())
+
+
+def describe_component_types() -> str:
+    """Every registered type with its properties (type, default, unit, description), ports and operations."""
+    return _core.describe_component_types()
+
+
+class Port:
+    """A component's port. Output ports are read (latest sample); input ports no component writes can be written."""
+
+    def __init__(self, handle: _core.Port):
+        self._h = handle
+
+    name = property(lambda self: self._h.name)
+    full_name = property(lambda self: self._h.full_name)
+    type = property(lambda self: self._h.type)
+    is_input = property(lambda self: self._h.is_input)
+    connected = property(lambda self: self._h.connected)
+    description = property(lambda self: self._h.description)
+
+    def read(self) -> Any:
+        """The latest sample (float, 1-D or 2-D numpy array), or None before the first."""
+        return self._h.read_status()[0]
+
+    def read_status(self) -> tuple[Any, str]:
+        """(sample, "NoData" | "OldData" | "NewData")."""
+        return self._h.read_status()
+
+    def write(self, value: Any) -> None:
+        """Write one sample: a number, or anything numpy turns into the port's vector or matrix."""
+        if not isinstance(value, (bool, int, float)):
+            value = np.asarray(value, dtype=float)
+        self._h.write(value)
+
+    def __repr__(self) -> str:
+        return f"<Port {self.full_name} {'in' if self.is_input else 'out'} {self.type}>"
+
+
+class _Properties(Mapping):
+    def __init__(self, handle: _core.Component):
+        self._h = handle
+
+    def __getitem__(self, name: str) -> Any:
+        return self._h.get_property(name)
+
+    def __setitem__(self, name: str, value: Any) -> None:
+        if isinstance(value, (list, tuple)):
+            value = np.asarray(value, dtype=float)
+        self._h.set_property(name, value)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._h.property_names)
+
+    def __len__(self) -> int:
+        return len(self._h.property_names)
+
+    def info(self, name: str) -> dict:
+        """type, unit, description, default, range and value of one property."""
+        return self._h.property_info(name)
+
+
+class _Ports(Mapping):
+    def __init__(self, handle: _core.Component):
+        self._h = handle
+
+    def __getitem__(self, name: str) -> Port:
+        return Port(self._h.port(name))
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._h.port_names)
+
+    def __len__(self) -> int:
+        return len(self._h.port_names)
+
+
+class _Operations(Mapping):
+    def __init__(self, handle: _core.Component):
+        self._h = handle
+
+    def __getitem__(self, name: str):
+        if name not in self._h.operation_names:
+            raise KeyError(f"{self._h.name} has no operation '{name}'")
+        return lambda *args: self._h.call(name, *args)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._h.operation_names)
+
+    def __len__(self) -> int:
+        return len(self._h.operation_names)
+
+
+class Component:
+    """One component instance of a deployment: state, lifecycle, properties, ports, operations."""
+
+    def __init__(self, handle: _core.Component):
+        self._h = handle
+        self.properties = _Properties(handle)
+        self.ports = _Ports(handle)
+        self.operations = _Operations(handle)
+
+    name = property(lambda self: self._h.name)
+    type = property(lambda self: self._h.type)
+    state = property(lambda self: self._h.state, doc="PreOperational, Stopped, Running, RunTimeError or Exception")
+    message = property(lambda self: self._h.message, doc="why it is in RunTimeError or Exception")
+    activity_stats = property(lambda self: self._h.activity_stats, doc="cycles, overruns, last/mean/max cycle time")
+    activity_kind = property(lambda self: self._h.activity_kind)
+
+    def configure(self) -> None:
+        self._h.configure()
+
+    def start(self) -> None:
+        self._h.start()
+
+    def stop(self) -> None:
+        self._h.stop()
+
+    def cleanup(self) -> None:
+        self._h.cleanup()
+
+    def recover(self) -> None:
+        self._h.recover()
+
+    def call(self, operation: str, *args: Any) -> Any:
+        return self._h.call(operation, *args)
+
+    def __repr__(self) -> str:
+        return f"<Component {self.name} ({self.type}) {self.state}>"
+
+
+class Deployment:
+    """A deployment file loaded, validated and built. Lockstep (simulated time, deterministic) by default."""
+
+    def __init__(self, core: _core.Deployment):
+        self._d = core
+
+    @classmethod
+    def load(cls, path: str | Path, overrides: dict[str, Any] | None = None, lockstep: bool = True) -> "Deployment":
+        """Read and validate ``path``; ``overrides`` maps "Instance.property" to a value.
+
+        Raises DeploymentError listing every problem (file:line: element: message)."""
+        return cls(_core.Deployment.load(str(path), dict(overrides or {}), lockstep))
+
+    def configure(self) -> None:
+        self._d.configure()
+
+    def start(self) -> None:
+        self._d.start()
+
+    def stop(self) -> None:
+        self._d.stop()
+
+    def cleanup(self) -> None:
+        self._d.cleanup()
+
+    def apply_auto(self) -> None:
+        """Configure the AutoConf components and start the AutoStart ones, as safedoor-deploy does."""
+        self._d.apply_auto()
+
+    def step(self, seconds: float) -> None:
+        """Lockstep only: advance simulated time by ``seconds`` (the GIL is released meanwhile)."""
+        self._d.step(float(seconds))
+
+    @property
+    def time(self) -> float:
+        return self._d.time
+
+    @property
+    def path(self) -> str:
+        return self._d.path
+
+    @property
+    def lockstep(self) -> bool:
+        return self._d.lockstep
+
+    @property
+    def components(self) -> list[str]:
+        return list(self._d.component_names)
+
+    @property
+    def connections(self) -> list[dict]:
+        """Each connection: name, policy (DATA, BUFFER, CIRCULAR_BUFFER), size, writer, readers."""
+        return list(self._d.connections)
+
+    def __contains__(self, name: str) -> bool:
+        return name in self._d
+
+    def __getitem__(self, name: str) -> Component:
+        return Component(self._d[name])
+
+    def __enter__(self) -> "Deployment":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Stop and clean up every component (reverse order)."""
+        try:
+            self._d.stop()
+        finally:
+            self._d.cleanup()

@@ -1,0 +1,263 @@
+// safedoor._core: the runtime for Python. Thin: numpy conversion at the boundary, the GIL released while
+// C++ runs, C++ messages carried into Python exceptions. Real-time threads never call into Python.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "register_all.hpp"
+#include "runtime/deployment.hpp"
+#include "runtime/factory.hpp"
+
+namespace py = pybind11;
+using namespace safedoor;
+
+namespace {
+
+// Refusals become RuntimeError with the runtime's own message.
+void check(const Result& r) {
+  if (!r) throw std::runtime_error(r.message);
+}
+
+Value to_value(const py::handle& o) {
+  if (o.is_none()) return Value{};
+  if (py::isinstance<py::bool_>(o)) return Value(o.cast<bool>());
+  if (py::isinstance<py::int_>(o)) return Value(o.cast<int64_t>());
+  if (py::isinstance<py::float_>(o)) return Value(o.cast<double>());
+  if (py::isinstance<py::str>(o)) return Value(o.cast<std::string>());
+  // numpy scalars and arrays, lists and tuples of numbers
+  py::array_t<double, py::array::c_style | py::array::forcecast> a(py::reinterpret_borrow<py::object>(o));
+  if (a.ndim() == 0) return Value(*a.data());
+  if (a.ndim() > 2) throw py::value_error("expected a scalar, a vector or a matrix, got an array of " + std::to_string(a.ndim()) + " dimensions");
+  Eigen::Index rows = a.shape(0), cols = a.ndim() == 2 ? a.shape(1) : 1;
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index r = 0; r < rows; ++r)
+    for (Eigen::Index c = 0; c < cols; ++c) m(r, c) = a.data()[r * cols + c];
+  return Value(m);
+}
+
+py::object matrix_to_py(const Eigen::MatrixXd& m) {
+  // numpy copies the data (no base object given): a row-major copy for 2-D, the column itself for 1-D.
+  if (m.cols() == 1) return py::array_t<double>(m.rows(), m.data());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm = m;
+  return py::array_t<double>({rm.rows(), rm.cols()}, rm.data());
+}
+
+py::object from_value(const Value& v) {
+  if (std::holds_alternative<std::monostate>(v)) return py::none();
+  if (auto* b = std::get_if<bool>(&v)) return py::bool_(*b);
+  if (auto* i = std::get_if<int64_t>(&v)) return py::int_(*i);
+  if (auto* d = std::get_if<double>(&v)) return py::float_(*d);
+  if (auto* s = std::get_if<std::string>(&v)) return py::str(*s);
+  return matrix_to_py(std::get<Eigen::MatrixXd>(v));
+}
+
+// A port's sample: a float for a 1x1 value, a 1-D array for a vector, a 2-D array otherwise.
+py::object host_to_py(const HostMatrix& m) {
+  if (m.size() == 1) return py::float_(m(0, 0));
+  return matrix_to_py(m);
+}
+
+struct PortHandle {
+  std::shared_ptr<Deployment> owner;
+  PortBase* port;
+
+  py::tuple read_status() {
+    HostMatrix m;
+    FlowStatus fs = FlowStatus::NoData;
+    std::string err;
+    if (!port->host_read(m, fs, err)) throw std::runtime_error(err);
+    return py::make_tuple(fs == FlowStatus::NoData ? py::none() : host_to_py(m), to_string(fs));
+  }
+  void write(const py::handle& o) {
+    Value v = to_value(o);
+    HostMatrix m;
+    if (auto* d = std::get_if<double>(&v)) m = HostMatrix::Constant(1, 1, *d);
+    else if (auto* i = std::get_if<int64_t>(&v)) m = HostMatrix::Constant(1, 1, static_cast<double>(*i));
+    else if (auto* b = std::get_if<bool>(&v)) m = HostMatrix::Constant(1, 1, *b ? 1.0 : 0.0);
+    else if (auto* x = std::get_if<Eigen::MatrixXd>(&v)) m = *x;
+    else throw py::type_error("port " + port->full_name() + " takes numbers");
+    std::string err;
+    if (!port->host_write(m, err)) throw std::runtime_error(err);
+  }
+};
+
+struct ComponentHandle {
+  std::shared_ptr<Deployment> owner;
+  Component* c;
+};
+
+std::shared_ptr<Deployment> load(const std::string& path, const py::dict& overrides, bool lockstep) {
+  std::vector<Override> ov;
+  for (auto item : overrides) {
+    std::string value;
+    py::handle v = item.second;
+    if (py::isinstance<py::bool_>(v)) value = v.cast<bool>() ? "1" : "0";
+    else if (py::isinstance<py::str>(v)) value = v.cast<std::string>();
+    else if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v)) value = py::str(v).cast<std::string>();
+    else value = value_to_text(to_value(v));
+    ov.emplace_back(py::str(item.first).cast<std::string>(), value);
+  }
+  std::unique_ptr<Deployment> d;
+  {
+    py::gil_scoped_release release;
+    d = Deployment::load(path, ov, lockstep ? RunMode::Lockstep : RunMode::RealTime);
+  }
+  return std::shared_ptr<Deployment>(std::move(d));
+}
+
+py::dict property_info(const PropertyBase& p) {
+  py::dict d;
+  d["name"] = p.name();
+  d["type"] = p.type_name();
+  d["unit"] = p.unit();
+  d["description"] = p.description();
+  d["default"] = p.default_text();
+  d["range"] = p.range_text();
+  d["value"] = from_value(p.get());
+  return d;
+}
+
+py::dict stats_dict(const ActivityStats& s) {
+  py::dict d;
+  d["cycles"] = s.cycles;
+  d["overruns"] = s.overruns;
+  d["last_s"] = s.last_s;
+  d["mean_s"] = s.mean_s;
+  d["max_s"] = s.max_s;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "safedoor runtime: deployments, components, ports, properties and operations";
+  register_all_components();
+
+  static py::exception<DeploymentError> deployment_error(m, "DeploymentErrorBase", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const DeploymentError& e) {
+      py::object cls = py::module_::import("safedoor.errors").attr("DeploymentError");
+      PyErr_SetObject(cls.ptr(), cls(e.problems()).ptr());
+    }
+  });
+
+  m.def("component_types", [] { return ComponentFactory::instance().types(); }, "Registered component type names.");
+  m.def("describe_component_types", &describe_component_types,
+        "Every registered type with its properties, ports and operations (as safedoor-deploy --list prints).");
+
+  py::class_<Deployment, std::shared_ptr<Deployment>>(m, "Deployment")
+      .def_static("load", &load, py::arg("path"), py::arg("overrides") = py::dict(), py::arg("lockstep") = true,
+                  "Read, validate and build a deployment file; raises DeploymentError listing every problem.")
+      .def("configure", [](Deployment& d) { Result r; { py::gil_scoped_release g; r = d.configure(); } check(r); })
+      .def("start", [](Deployment& d) { Result r; { py::gil_scoped_release g; r = d.start(); } check(r); })
+      .def("stop", [](Deployment& d) { Result r; { py::gil_scoped_release g; r = d.stop(); } check(r); })
+      .def("cleanup", [](Deployment& d) { Result r; { py::gil_scoped_release g; r = d.cleanup(); } check(r); })
+      .def("apply_auto", [](Deployment& d) { Result r; { py::gil_scoped_release g; r = d.apply_auto(); } check(r); },
+           "Configure the AutoConf components and start the AutoStart ones, as the deployer does.")
+      .def("step", [](Deployment& d, double s) { Result r; { py::gil_scoped_release g; r = d.step(s); } check(r); },
+           py::arg("seconds"), "Lockstep: advance simulated time.")
+      .def_property_readonly("time", &Deployment::time_s, "Simulated time in lockstep, monotonic seconds in real time.")
+      .def_property_readonly("lockstep", [](const Deployment& d) { return d.mode() == RunMode::Lockstep; })
+      .def_property_readonly("path", &Deployment::path)
+      .def_property_readonly("component_names", [](const Deployment& d) {
+        std::vector<std::string> out;
+        for (auto& c : d.components()) out.push_back(c->name());
+        return out;
+      })
+      .def_property_readonly("connections", [](const Deployment& d) {
+        py::list out;
+        for (auto& c : d.connections()) {
+          py::dict x;
+          x["name"] = c.name;
+          x["policy"] = to_string(c.policy.type);
+          x["size"] = c.policy.size;
+          x["writer"] = c.writer;
+          x["readers"] = c.readers;
+          out.append(x);
+        }
+        return out;
+      })
+      .def("__contains__", [](const Deployment& d, const std::string& n) { return d.find(n) != nullptr; })
+      .def("__getitem__", [](std::shared_ptr<Deployment> d, const std::string& n) {
+        Component* c = d->find(n);
+        if (!c) throw py::key_error("no component '" + n + "' in " + d->path());
+        return ComponentHandle{d, c};
+      });
+
+  py::class_<ComponentHandle>(m, "Component")
+      .def_property_readonly("name", [](const ComponentHandle& h) { return h.c->name(); })
+      .def_property_readonly("type", [](const ComponentHandle& h) { return h.c->type(); })
+      .def_property_readonly("state", [](const ComponentHandle& h) { return std::string(to_string(h.c->state())); })
+      .def_property_readonly("message", [](const ComponentHandle& h) { return h.c->message(); })
+      .def("configure", [](ComponentHandle& h) { Result r; { py::gil_scoped_release g; r = h.c->configure(); } check(r); })
+      .def("start", [](ComponentHandle& h) { Result r; { py::gil_scoped_release g; r = h.c->start(); } check(r); })
+      .def("stop", [](ComponentHandle& h) { Result r; { py::gil_scoped_release g; r = h.c->stop(); } check(r); })
+      .def("cleanup", [](ComponentHandle& h) { Result r; { py::gil_scoped_release g; r = h.c->cleanup(); } check(r); })
+      .def("recover", [](ComponentHandle& h) { Result r; { py::gil_scoped_release g; r = h.c->recover(); } check(r); })
+      .def_property_readonly("property_names", [](const ComponentHandle& h) {
+        std::vector<std::string> out;
+        for (auto& p : h.c->properties()) out.push_back(p->name());
+        return out;
+      })
+      .def("get_property", [](const ComponentHandle& h, const std::string& n) {
+        PropertyBase* p = h.c->property(n);
+        if (!p) throw py::key_error(h.c->name() + " has no property '" + n + "'");
+        return from_value(p->get());
+      })
+      .def("set_property", [](ComponentHandle& h, const std::string& n, const py::handle& v) {
+        Value val = to_value(v);
+        check(h.c->set_property(n, val));
+      })
+      .def("property_info", [](const ComponentHandle& h, const std::string& n) {
+        PropertyBase* p = h.c->property(n);
+        if (!p) throw py::key_error(h.c->name() + " has no property '" + n + "'");
+        return property_info(*p);
+      })
+      .def_property_readonly("port_names", [](const ComponentHandle& h) {
+        std::vector<std::string> out;
+        for (auto* p : h.c->ports()) out.push_back(p->name());
+        return out;
+      })
+      .def("port", [](const ComponentHandle& h, const std::string& n) {
+        PortBase* p = h.c->port(n);
+        if (!p) throw py::key_error(h.c->name() + " has no port '" + n + "'");
+        return PortHandle{h.owner, p};
+      })
+      .def_property_readonly("operation_names", [](const ComponentHandle& h) {
+        std::vector<std::string> out;
+        for (auto& o : h.c->operations()) out.push_back(o->name());
+        return out;
+      })
+      .def("call", [](ComponentHandle& h, const std::string& n, const py::args& args) {
+        std::vector<Value> vals;
+        for (auto a : args) vals.push_back(to_value(a));
+        Value out;
+        {
+          py::gil_scoped_release g;
+          out = h.c->call(n, vals);
+        }
+        return from_value(out);
+      })
+      .def_property_readonly("activity_stats", [](const ComponentHandle& h) -> py::object {
+        if (!h.c->activity()) return py::none();
+        return stats_dict(h.c->activity()->stats());
+      })
+      .def_property_readonly("activity_kind", [](const ComponentHandle& h) -> py::object {
+        if (!h.c->activity()) return py::none();
+        return py::str(to_string(h.c->activity()->kind()));
+      });
+
+  py::class_<PortHandle>(m, "Port")
+      .def_property_readonly("name", [](const PortHandle& p) { return p.port->name(); })
+      .def_property_readonly("full_name", [](const PortHandle& p) { return p.port->full_name(); })
+      .def_property_readonly("type", [](const PortHandle& p) { return p.port->type_name(); })
+      .def_property_readonly("is_input", [](const PortHandle& p) { return p.port->is_input(); })
+      .def_property_readonly("connected", [](const PortHandle& p) { return p.port->connected(); })
+      .def_property_readonly("description", [](const PortHandle& p) { return p.port->description(); })
+      .def("read_status", &PortHandle::read_status,
+           "(value, status): the latest sample of an output port (None before the first), and NoData/OldData/NewData.")
+      .def("write", &PortHandle::write, py::arg("value"), "Write a sample to an input port that no component writes.");
+}
