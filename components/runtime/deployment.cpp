@@ -108,7 +108,7 @@ std::unique_ptr<Deployment> Deployment::load(const std::string& path, const std:
     }
   }
   for (const auto& [key, value] : overrides) {
-    SourceLocation where{"--set", 0, key + "=" + value};
+    SourceLocation where{"--set " + key + "=" + value, 0, ""};
     auto dot = key.find('.');
     if (dot == std::string::npos) {
       problems.push_back({where, "expected Instance.property=value"});

@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 using tinyxml2::XMLElement;
 
 std::string Problem::text() const {
-  std::string out = where.file + ":" + std::to_string(where.line) + ": ";
+  // Line 0: not a place in a file (a missing file, or a --set option).
+  std::string out = where.file + (where.line > 0 ? ":" + std::to_string(where.line) : "") + ": ";
   if (!where.element.empty()) out += where.element + ": ";
   return out + message;
 }

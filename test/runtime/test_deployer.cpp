@@ -78,7 +78,7 @@ TEST(Deployer, OverridesApplyAfterTheFile) {
 TEST(Deployer, BadOverridesNameTheOption) {
   auto p = problems_of(sample(), {{"Counter.step", "fast"}, {"Nobody.step", "1"}, {"Counter.speed", "1"}});
   ASSERT_EQ(p.size(), 3u);
-  EXPECT_EQ(p[0], "--set:0: Counter.step=fast: Counter.step: 'fast' is not an integer");
+  EXPECT_EQ(p[0], "--set Counter.step=fast: Counter.step: 'fast' is not an integer");
   EXPECT_NE(p[1].find("no component instance 'Nobody'"), std::string::npos) << p[1];
   EXPECT_NE(p[2].find("Counter has no property 'speed'"), std::string::npos) << p[2];
 }
