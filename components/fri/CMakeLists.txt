@@ -7,3 +7,12 @@ add_library(safedoor_fri_codec STATIC
 )
 target_include_directories(safedoor_fri_codec PUBLIC ${PROJECT_SOURCE_DIR}/components)
 target_link_libraries(safedoor_fri_codec PUBLIC Eigen3::Eigen)
+
+# The remote side: FRIComponent (one datagram answered per measurement) and its UDP socket,
+# which the emulator reuses for the KRC side.
+add_library(safedoor_fri STATIC
+  udp_socket.cpp
+  fri_component.cpp
+  register.cpp
+)
+target_link_libraries(safedoor_fri PUBLIC safedoor_fri_codec safedoor_runtime)

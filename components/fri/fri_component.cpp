@@ -1,0 +1,298 @@
+#include "fri/fri_component.hpp"
+
+#include "runtime/activity.hpp"
+
+#include <cstdio>
+#include <exception>
+
+namespace safedoor::fri {
+namespace {
+
+// Simulated times are whole nanoseconds turned into seconds; do not let rounding decide whether
+// a silence of exactly timeout_s is a timeout.
+constexpr double kTimeTolerance_s = 1e-6;
+
+const char* outcome_text(RemoteModeRequester::Outcome o) {
+  switch (o) {
+    case RemoteModeRequester::Outcome::None: return "none";
+    case RemoteModeRequester::Outcome::Pending: return "pending";
+    case RemoteModeRequester::Outcome::Accepted: return "accepted";
+    case RemoteModeRequester::Outcome::Refused: return "refused";
+  }
+  return "none";
+}
+
+}  // namespace
+
+FRIComponent::FRIComponent(const std::string& name) : Component(name) {
+  add_property("local_port", local_port_,
+               "UDP port the remote binds (FRI default 49938; a second arm 49948 or 49939; "
+               "0 = ephemeral, see operation bound_port)")
+      .range(0, 65535);
+  add_property("local_host", local_host_,
+               "address the remote binds: 127.0.0.1 for the emulator, 0.0.0.0 for a real KRC");
+  add_property("timeout_s", timeout_s_,
+               "no valid measurement for this long -> RunTimeError; the activity's Timeout "
+               "must not be longer", "s")
+      .range(1e-3, 60.0);
+  add_property("velocity_filter", velocity_filter_,
+               "weight of the previous estimate in the first-order low-pass on msrJntVel: "
+               "v = a v_prev + (1 - a) dq/dt; 0 = raw differences (default: the lag of a filter "
+               "inside the impedance loop costs more damping than float32 noise does), "
+               "1 would freeze the estimate")
+      .range(0.0, 1.0)
+      .validate([](const double& a) {
+        return a < 1.0 ? std::string() : std::string("1 would freeze the velocity estimate");
+      });
+
+  add_port(msr_jnt_pos_);
+  add_port(msr_jnt_vel_);
+  add_port(msr_cart_pos_);
+  add_port(jacobian_);
+  add_port(mass_matrix_);
+  add_port(gravity_);
+  add_port(msr_jnt_trq_);
+  add_port(est_ext_jnt_trq_);
+  add_port(est_ext_tcp_ft_);
+  add_port(fri_status_);
+  add_port(cmd_jnt_pos_);
+  add_port(cmd_jnt_trq_);
+  add_port(cmd_jnt_stiff_);
+  add_port(cmd_jnt_damp_);
+
+  add_operation("request_command_mode",
+                [this](const std::vector<Value>&) { return Value(requester_.request_command_mode()); },
+                "start the KRL handshake for FRISTART (intData[0] = 1, boolData bit 0); "
+                "false if a handshake is in progress");
+  add_operation("request_monitor_mode",
+                [this](const std::vector<Value>&) { return Value(requester_.request_monitor_mode()); },
+                "start the KRL handshake for FRISTOP (intData[0] = 2, boolData bit 0); "
+                "false if a handshake is in progress");
+  add_operation("handshake_outcome",
+                [this](const std::vector<Value>&) {
+                  return Value(std::string(outcome_text(requester_.outcome())));
+                },
+                "outcome of the last handshake: none, pending, accepted or refused");
+  add_operation("bound_port",
+                [this](const std::vector<Value>&) {
+                  return Value(static_cast<int64_t>(socket_.local_port()));
+                },
+                "the UDP port actually bound (0 before configure)");
+}
+
+bool FRIComponent::configureHook() {
+  if (socket_.is_open()) {
+    remove_event_fd(socket_.fd());
+    socket_.close();
+  }
+  try {
+    socket_.bind(local_host_, local_port_);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+  std::snprintf(endpoint_, sizeof endpoint_, "%s:%u", local_host_.c_str(),
+                static_cast<unsigned>(socket_.local_port()));
+  add_event_fd(socket_.fd());
+
+  status_ = FriStatus{};
+  seq_.reset();
+  requester_ = RemoteModeRequester{};
+  krl_out_ = KrlData{};
+  send_seq_ = 0;
+  return true;
+}
+
+bool FRIComponent::startHook() {
+  // Whatever queued while stopped is old; worse, a full socket buffer keeps the oldest datagrams
+  // and drops the new ones. Answer only what arrives from now on.
+  while (socket_.receive(rx_bytes_, rx_from_) >= 0) {
+  }
+  seq_.reset();  // the KRC's counter ran on meanwhile, maybe past half its range
+  has_reference_ = false;
+  has_previous_ = false;
+  velocity_.setZero();
+  return true;
+}
+
+void FRIComponent::cleanupHook() {
+  if (socket_.is_open()) remove_event_fd(socket_.fd());
+  socket_.close();
+}
+
+void FRIComponent::updateHook() {
+  if (drain()) {
+    has_reference_ = true;
+    last_valid_s_ = time_s();
+    publish();
+    run_slaves();
+    answer(true);
+  } else {
+    check_timeout();
+  }
+  status_.handshake = static_cast<std::uint8_t>(requester_.outcome());
+  fri_status_.write(status_);
+}
+
+void FRIComponent::errorHook() {
+  if (drain()) {
+    last_valid_s_ = time_s();
+    publish();
+    answer(false);
+  }
+  status_.handshake = static_cast<std::uint8_t>(requester_.outcome());
+  fri_status_.write(status_);
+}
+
+bool FRIComponent::drain() noexcept {
+  bool got = false;
+  const std::uint64_t resyncs_before = seq_.resyncs();
+  for (int i = 0; i < kMaxDatagramsPerCycle; ++i) {
+    const ssize_t n = socket_.receive(rx_bytes_, rx_from_);
+    if (n < 0) break;
+    ++status_.received;
+    // n may exceed the buffer (MSG_TRUNC); the decoder refuses it on size before reading.
+    const DecodeStatus d = decode_measurement(rx_bytes_.data(), static_cast<std::size_t>(n), rx_);
+    if (d != DecodeStatus::Ok) {
+      ++status_.rejected;
+      if (d == DecodeStatus::WrongDatagramId) ++status_.rejected_id;
+      else if (d == DecodeStatus::NonFiniteValue) ++status_.rejected_nonfinite;
+      else ++status_.rejected_size;
+      continue;
+    }
+    const SeqResult r = seq_.on_received(rx_.send_seq_count);
+    if (r.kind == SeqClass::Stale) {
+      ++status_.stale;
+      continue;
+    }
+    if (r.kind == SeqClass::Duplicate) {
+      ++status_.duplicate;
+      continue;
+    }
+    status_.missed += r.missed;
+    if (got) ++status_.superseded;
+    msr_ = rx_;
+    krc_ = rx_from_;
+    got = true;
+  }
+  if (seq_.resyncs() != resyncs_before) {
+    status_.resyncs += seq_.resyncs() - resyncs_before;
+    has_previous_ = false;  // the counter restarted: sequence steps say nothing about time
+  }
+  return got;
+}
+
+void FRIComponent::update_velocity() noexcept {
+  if (has_previous_) {
+    // The KRC's float32 timestamp loses milliseconds after a few hours of uptime, so the time
+    // between samples is the sample time times the sequence steps; the timestamp only when the
+    // KRC does not state a sample time.
+    const auto steps = static_cast<std::uint16_t>(msr_.send_seq_count - previous_seq_);
+    const double dt = msr_.intf.desired_msr_sample_time > 0.0
+                          ? steps * msr_.intf.desired_msr_sample_time
+                          : msr_.intf.timestamp - previous_timestamp_;
+    if (dt > 0.0) {
+      const double a = velocity_filter_;
+      velocity_ = a * velocity_ + (1.0 - a) * (msr_.msr_jnt_pos - previous_pos_) / dt;
+    }
+  } else {
+    velocity_.setZero();
+  }
+  has_previous_ = true;
+  previous_seq_ = msr_.send_seq_count;
+  previous_timestamp_ = msr_.intf.timestamp;
+  previous_pos_ = msr_.msr_jnt_pos;
+}
+
+void FRIComponent::publish() noexcept {
+  update_velocity();
+  msr_jnt_pos_.write(msr_.msr_jnt_pos);
+  msr_jnt_vel_.write(velocity_);
+  // Copied as sent (float32, so orthonormal to ~1e-7), not re-orthonormalised.
+  cart_pos_.linear() = msr_.msr_cart_pos.leftCols<3>();
+  cart_pos_.translation() = msr_.msr_cart_pos.col(3);
+  msr_cart_pos_.write(cart_pos_);
+  jacobian_.write(msr_.jacobian);
+  mass_matrix_.write(msr_.mass_matrix);
+  gravity_.write(msr_.gravity);
+  msr_jnt_trq_.write(msr_.msr_jnt_trq);
+  est_ext_jnt_trq_.write(msr_.est_ext_jnt_trq);
+  est_ext_tcp_ft_.write(msr_.est_ext_tcp_ft);  // already x y z ax ay az (fri_codec)
+
+  const InterfaceState& s = msr_.intf;
+  status_.timestamp_s = s.timestamp;
+  status_.state = s.state;
+  status_.quality = s.quality;
+  status_.control = msr_.robot.control;
+  status_.power = msr_.robot.power;
+  status_.robot_error = msr_.robot.error;
+  status_.robot_warning = msr_.robot.warning;
+  status_.answer_rate = s.answer_rate;
+  status_.latency_s = s.latency;
+  status_.jitter_s = s.jitter;
+  status_.miss_rate = s.miss_rate;
+  status_.miss_counter = s.miss_counter;
+}
+
+bool FRIComponent::fill_from_inputs(const FriCommand& mirror) noexcept {
+  const PortBase* bad = nullptr;
+  auto take = [&](InputPort<JointVector>& port, JointVector& field) {
+    if (port.read(in_value_) == FlowStatus::NoData) return;  // the mirror's value stays
+    if (in_value_.allFinite()) field = in_value_;
+    else if (!bad) bad = &port;
+  };
+  take(cmd_jnt_pos_, cmd_.jnt_pos);
+  if (msr_.robot.control == ControlScheme::JntImp) {
+    take(cmd_jnt_trq_, cmd_.add_jnt_trq);
+    take(cmd_jnt_stiff_, cmd_.jnt_stiffness);
+    take(cmd_jnt_damp_, cmd_.jnt_damping);
+  }
+  if (!bad) return true;
+  cmd_ = mirror;
+  ++status_.nonfinite_inputs;
+  char why[160];
+  std::snprintf(why, sizeof why, "non-finite value on input port %s; answered with the monitor "
+                "mirror", bad->name().c_str());
+  error(why);
+  return false;
+}
+
+void FRIComponent::answer(bool allow_command) noexcept {
+  requester_.observe(msr_);
+  const FriCommand mirror = monitor_mode_mirror(msr_);
+  cmd_ = mirror;
+  // Drives off: the KRC expects the mirror even in command mode (KUKA's friRemote: power != 0).
+  // Flags never change here: the port values go out under the scheme's own mirror flags.
+  const ControlScheme scheme = msr_.robot.control;
+  bool commanding = allow_command && msr_.intf.state == FriState::Command &&
+                    msr_.robot.power != 0 &&
+                    (scheme == ControlScheme::JntImp || scheme == ControlScheme::Position);
+  if (commanding) commanding = fill_from_inputs(mirror);
+
+  requester_.fill(krl_out_);
+  cmd_.krl = krl_out_;
+  cmd_.send_seq_count = ++send_seq_;  // incremented before every send (wire header)
+  cmd_.refl_seq_count = msr_.send_seq_count;
+  encode_command(cmd_, tx_bytes_);
+  if (socket_.send_to(krc_, tx_bytes_)) ++status_.answered;
+  else ++status_.send_failures;
+  status_.commanding = commanding;
+}
+
+bool FRIComponent::check_timeout() noexcept {
+  const double now = time_s();
+  if (!has_reference_) {
+    // First wake-up since start: if it is the activity's timeout, it has been waiting that long.
+    const Activity* a = activity();
+    has_reference_ = true;
+    last_valid_s_ = now - (a && a->timed_out() ? a->spec().timeout_s : 0.0);
+  }
+  const double silent = now - last_valid_s_;
+  if (silent + kTimeTolerance_s < timeout_s_) return false;
+  ++status_.timeouts;
+  char why[160];
+  std::snprintf(why, sizeof why, "no FRI measurement for %.3f s on %s", silent, endpoint_);
+  error(why);
+  return true;
+}
+
+}  // namespace safedoor::fri

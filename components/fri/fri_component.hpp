@@ -1,0 +1,132 @@
+// FRIComponent: the remote side of the FRI 1.0 link (instance `FRI` in deployments), after RCPRG's
+// lwr_hardware FRIComponent. Clocked by the KRC (fri-1.0-wire.md, "General"): its EventDrivenActivity
+// wakes when a measurement datagram is readable, and each cycle
+//   1. drains the socket: every waiting datagram is decoded; malformed, stale and duplicate ones
+//      are dropped and counted; the newest valid measurement is kept with its sender's address;
+//   2. publishes that measurement on the output ports (SI, x y z ax ay az);
+//   3. runs the slaves (trajectory generator, Cartesian impedance), which write the input ports;
+//   4. answers the measurement with exactly one command datagram, to the address it came from.
+//
+// What the answer carries ("Behaviour expected of a remote"):
+// - In command mode (intf.state == CMD, drives powered) and scheme JNT_IMP: the input ports,
+//   flags JNTPOS|JNTTRQ|JNTSTIFF|JNTDAMP; in scheme POSITION: cmdJntPos only, flag JNTPOS.
+//   An input that never received data is replaced by the monitor-mode mirror's value.
+// - Otherwise (monitor mode, drives off, CART_IMP or OTHER, for which this component has no input
+//   ports): monitor_mode_mirror(msr), so the KRC always sees a live, consistent remote.
+// - The KRL block carries the RemoteModeRequester's handshake (operations below).
+//
+// Errors (RunTimeError, left with recover() by the user or the task layer, never automatically:
+// a link that came back is no proof that the arm is where the controllers think it is):
+// - no valid measurement for timeout_s: "no FRI measurement for X s on host:port";
+// - an input port holding NaN/Inf in command mode: that answer is the mirror instead.
+// In RunTimeError, errorHook keeps draining, publishing and answering, with the mirror only, so
+// the KRC keeps a live remote and falls back to (or stays in) monitor mode.
+//
+// The deployment must give the activity a Timeout no longer than timeout_s; the check itself
+// runs on every wake-up. The per-cycle path allocates nothing and throws nothing.
+#pragma once
+
+#include "fri/fri_codec.hpp"
+#include "fri/fri_status.hpp"
+#include "fri/fri_types.hpp"
+#include "fri/krc_state_machine.hpp"
+#include "fri/udp_socket.hpp"
+#include "runtime/component.hpp"
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace safedoor::fri {
+
+class FRIComponent : public Component {
+ public:
+  explicit FRIComponent(const std::string& name);
+
+  // The port actually bound (local_port 0 asks for an ephemeral one); 0 before configure.
+  std::uint16_t bound_port() const noexcept { return socket_.local_port(); }
+  // The component's own copy: read it from its thread or while it is not running; the host
+  // reads the friStatus port instead.
+  const FriStatus& status() const noexcept { return status_; }
+
+ protected:
+  bool configureHook() override;
+  bool startHook() override;
+  void updateHook() override;
+  void errorHook() override;
+  void cleanupHook() override;
+
+ private:
+  // Datagrams read per wake-up at most, so a flood cannot hold the cycle; the rest wait for the
+  // next wake-up (the socket stays readable).
+  static constexpr int kMaxDatagramsPerCycle = 64;
+  // Larger than any FRI datagram, so an oversized one is seen whole and refused (MSG_TRUNC).
+  using RxBuffer = std::array<std::uint8_t, 2048>;
+
+  bool drain() noexcept;
+  void publish() noexcept;
+  void answer(bool allow_command) noexcept;
+  bool fill_from_inputs(const FriCommand& mirror) noexcept;  // false: a NaN input, mirror sent
+  bool check_timeout() noexcept;
+  void update_velocity() noexcept;
+
+  // Properties.
+  int local_port_ = kDefaultPort;
+  std::string local_host_ = "127.0.0.1";
+  double timeout_s_ = 0.1;
+  double velocity_filter_ = 0.0;
+
+  // Link.
+  UdpSocket socket_;
+  char endpoint_[64] = {};  // "host:port" for messages, formatted at configure
+  RxBuffer rx_bytes_{};
+  CommandBytes tx_bytes_{};
+  FriMeasurement rx_;   // decode scratch
+  FriMeasurement msr_;  // newest valid measurement of this cycle
+  UdpAddress rx_from_, krc_;
+  SequenceTracker seq_;
+  RemoteModeRequester requester_;
+  KrlData krl_out_;
+  FriCommand cmd_;
+  std::uint16_t send_seq_ = 0;
+  FriStatus status_;
+
+  // Timing: simulated time in lockstep, monotonic in real time (Component::time_s()).
+  bool has_reference_ = false;
+  double last_valid_s_ = 0.0;
+
+  // Velocity by differentiation.
+  bool has_previous_ = false;
+  std::uint16_t previous_seq_ = 0;
+  double previous_timestamp_ = 0.0;
+  JointVector previous_pos_ = JointVector::Zero();
+  JointVector velocity_ = JointVector::Zero();
+
+  JointVector in_value_ = JointVector::Zero();
+  Eigen::Isometry3d cart_pos_ = Eigen::Isometry3d::Identity();
+
+  OutputPort<JointVector> msr_jnt_pos_{"msrJntPos", "measured joint angles (rad)"};
+  OutputPort<JointVector> msr_jnt_vel_{
+      "msrJntVel", "joint velocities differentiated from msrJntPos, low-pass filtered (rad/s)"};
+  OutputPort<Eigen::Isometry3d> msr_cart_pos_{
+      "msrCartPos", "the KRC's measured frame: flange pose in the base frame, 0_W T (m)"};
+  OutputPort<Jacobian> jacobian_{
+      "jacobian", "geometric jacobian from the KRC, rows x y z ax ay az (task frame)"};
+  OutputPort<MassMatrix> mass_matrix_{"massMatrix", "joint-space mass matrix (kg m^2)"};
+  OutputPort<JointVector> gravity_{"gravity", "gravity torque per joint (Nm)"};
+  OutputPort<JointVector> msr_jnt_trq_{"msrJntTrq", "measured joint torques (Nm)"};
+  OutputPort<JointVector> est_ext_jnt_trq_{"estExtJntTrq", "estimated external joint torques (Nm)"};
+  OutputPort<Vector6> est_ext_tcp_ft_{
+      "estExtTcpFT",
+      "external wrench acting on the robot at the TCP, task frame, x y z ax ay az (N, Nm)"};
+  OutputPort<FriStatus> fri_status_{"friStatus", "link state and counters (fri/fri_status.hpp)"};
+
+  InputPort<JointVector> cmd_jnt_pos_{"cmdJntPos", "commanded joint angles (rad)"};
+  InputPort<JointVector> cmd_jnt_trq_{"cmdJntTrq", "additional joint torques, sent as addJntTrq (Nm)"};
+  InputPort<JointVector> cmd_jnt_stiff_{"cmdJntStiff", "joint stiffness (Nm/rad)"};
+  InputPort<JointVector> cmd_jnt_damp_{"cmdJntDamp", "joint damping (normalized, 0.7 ~ critical)"};
+};
+
+}  // namespace safedoor::fri

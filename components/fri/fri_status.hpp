@@ -1,0 +1,135 @@
+// The FRI component's status sample (port `friStatus`): what the KRC says about the link in its
+// last valid measurement (fri-1.0-wire.md, "Interface state", "Robot state"), and what the remote
+// itself counted since configure. Plain data, written every cycle without allocating.
+//
+// On the host (Python) it is a flat vector of doubles, in the order of SAFEDOOR_FRI_STATUS_FIELDS
+// below; kFriStatusFieldNames gives the same names in the same order:
+//    0 timestamp_s         KRC timestamp of the last valid measurement (s; float32 on the wire)
+//    1 state               FriState: 0 OFF, 1 MON, 2 CMD
+//    2 quality             FriQuality: 0 UNACCEPTABLE, 1 BAD, 2 OK, 3 PERFECT
+//    3 control             ControlScheme: 0 OTHER, 1 POSITION, 2 CART_IMP, 3 JNT_IMP
+//    4 power               drive power bits (bit i: joint i+1)
+//    5 robot_error         6 robot_warning
+//    7 answer_rate         8 latency_s     9 jitter_s     10 miss_rate     11 miss_counter
+//                          (the KRC's statistics over its last 100 packets; miss_counter absolute)
+//   12 received            datagrams read from the socket, valid or not
+//   13 rejected            refused by the decoder, total of the next three
+//   14 rejected_size       wrong length or packetSize field
+//   15 rejected_id         wrong datagramId
+//   16 rejected_nonfinite  a NaN or infinite float
+//   17 stale               older sendSeqCount than the last one accepted (dropped)
+//   18 duplicate           same sendSeqCount as the last one accepted (dropped)
+//   19 superseded          valid and in order, but a newer one waited in the same cycle (unanswered)
+//   20 missed              sendSeqCount values never received (sequence gaps)
+//   21 resyncs             the KRC's counter restarted (SequenceTracker::kStaleRunForResync)
+//   22 answered            command datagrams sent
+//   23 send_failures       command datagrams the socket refused
+//   24 timeouts            times "no FRI measurement" put the component in RunTimeError
+//   25 nonfinite_inputs    cycles a command input port held NaN/Inf (mirror sent instead)
+//   26 handshake           RemoteModeRequester outcome: 0 none, 1 pending, 2 accepted, 3 refused
+//   27 commanding          1 when the last answer carried the input ports' values, 0 for the mirror
+#pragma once
+
+#include "fri/fri_types.hpp"
+#include "runtime/host_value.hpp"
+#include "runtime/type_name.hpp"
+
+#include <cstdint>
+#include <string>
+#include <type_traits>
+
+namespace safedoor::fri {
+
+#define SAFEDOOR_FRI_STATUS_FIELDS(X)                                                    \
+  X(timestamp_s) X(state) X(quality) X(control) X(power) X(robot_error) X(robot_warning) \
+  X(answer_rate) X(latency_s) X(jitter_s) X(miss_rate) X(miss_counter)                   \
+  X(received) X(rejected) X(rejected_size) X(rejected_id) X(rejected_nonfinite)          \
+  X(stale) X(duplicate) X(superseded) X(missed) X(resyncs) X(answered) X(send_failures)  \
+  X(timeouts) X(nonfinite_inputs) X(handshake) X(commanding)
+
+struct FriStatus {
+  double timestamp_s = 0.0;
+  FriState state = FriState::Off;
+  FriQuality quality = FriQuality::Unacceptable;
+  ControlScheme control = ControlScheme::Other;
+  std::uint16_t power = 0;
+  std::uint16_t robot_error = 0;
+  std::uint16_t robot_warning = 0;
+  double answer_rate = 0.0;
+  double latency_s = 0.0;
+  double jitter_s = 0.0;
+  double miss_rate = 0.0;
+  std::uint32_t miss_counter = 0;
+
+  std::uint64_t received = 0;
+  std::uint64_t rejected = 0;
+  std::uint64_t rejected_size = 0;
+  std::uint64_t rejected_id = 0;
+  std::uint64_t rejected_nonfinite = 0;
+  std::uint64_t stale = 0;
+  std::uint64_t duplicate = 0;
+  std::uint64_t superseded = 0;
+  std::uint64_t missed = 0;
+  std::uint64_t resyncs = 0;
+  std::uint64_t answered = 0;
+  std::uint64_t send_failures = 0;
+  std::uint64_t timeouts = 0;
+  std::uint64_t nonfinite_inputs = 0;
+  std::uint8_t handshake = 0;
+  bool commanding = false;
+};
+
+#define SAFEDOOR_FRI_STATUS_NAME(f) #f,
+inline constexpr const char* kFriStatusFieldNames[] = {
+    SAFEDOOR_FRI_STATUS_FIELDS(SAFEDOOR_FRI_STATUS_NAME)};
+#undef SAFEDOOR_FRI_STATUS_NAME
+inline constexpr int kFriStatusFieldCount =
+    static_cast<int>(sizeof kFriStatusFieldNames / sizeof kFriStatusFieldNames[0]);
+
+namespace detail {
+template <typename T>
+double status_to_double(T v) {
+  if constexpr (std::is_enum_v<T>) return static_cast<double>(static_cast<std::underlying_type_t<T>>(v));
+  else return static_cast<double>(v);
+}
+template <typename T>
+void status_from_double(double d, T& v) {
+  if constexpr (std::is_enum_v<T>) v = static_cast<T>(static_cast<std::underlying_type_t<T>>(d));
+  else v = static_cast<T>(d);
+}
+}  // namespace detail
+
+}  // namespace safedoor::fri
+
+namespace safedoor {
+
+template <>
+struct HostCodec<fri::FriStatus> {
+  static constexpr bool supported = true;
+  static HostMatrix to_host(const fri::FriStatus& s) {
+    HostMatrix m(fri::kFriStatusFieldCount, 1);
+    int i = 0;
+#define SAFEDOOR_FRI_STATUS_TO(f) m(i++, 0) = fri::detail::status_to_double(s.f);
+    SAFEDOOR_FRI_STATUS_FIELDS(SAFEDOOR_FRI_STATUS_TO)
+#undef SAFEDOOR_FRI_STATUS_TO
+    return m;
+  }
+  static bool from_host(const HostMatrix& m, fri::FriStatus& s, std::string& err) {
+    if (m.size() != fri::kFriStatusFieldCount) {
+      err = "expected " + std::to_string(fri::kFriStatusFieldCount) + " values (FriStatus)";
+      return false;
+    }
+    int i = 0;
+#define SAFEDOOR_FRI_STATUS_FROM(f) fri::detail::status_from_double(m(i++), s.f);
+    SAFEDOOR_FRI_STATUS_FIELDS(SAFEDOOR_FRI_STATUS_FROM)
+#undef SAFEDOOR_FRI_STATUS_FROM
+    return true;
+  }
+};
+
+template <>
+struct TypeName<fri::FriStatus> {
+  static std::string get() { return "FriStatus"; }
+};
+
+}  // namespace safedoor

@@ -1,0 +1,615 @@
+// FRIComponent against a fake KRC on loopback UDP: the behaviour fri-1.0-wire.md expects of a
+// remote ("Behaviour expected of a remote", "KRL data"), driven in lockstep.
+#include "fri/fri_component.hpp"
+
+#include "fri/fri_codec.hpp"
+#include "fri/register.hpp"
+#include "fri/udp_socket.hpp"
+#include "runtime/activity.hpp"
+#include "runtime/factory.hpp"
+#include "runtime/lockstep_executor.hpp"
+#include "wire_bytes.hpp"
+
+#include <gtest/gtest.h>
+#include <poll.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <string>
+#include <thread>
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+// Counts heap allocations, for the per-cycle test; otherwise plain malloc.
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace safedoor::fri {
+namespace {
+
+constexpr std::uint32_t kJntImpFlags = kFlagJntPos | kFlagJntTrq | kFlagJntStiff | kFlagJntDamp;
+
+bool wait_readable(int fd, int timeout_ms) {
+  pollfd p{fd, POLLIN, 0};
+  return ::poll(&p, 1, timeout_ms) > 0;
+}
+
+JointVector ramp(double first, double step) {
+  JointVector v;
+  for (int i = 0; i < 7; ++i) v(i) = first + step * i;
+  return v;
+}
+
+// The KRC end of the link: sends measurements, reads the answers.
+class FakeKrc {
+ public:
+  FakeKrc() {
+    socket_.bind("127.0.0.1", 0);
+    msr.intf.state = FriState::Monitor;
+    msr.intf.quality = FriQuality::Perfect;
+    msr.intf.desired_msr_sample_time = 0.001;
+    msr.intf.desired_cmd_sample_time = 0.001;
+    msr.robot.control = ControlScheme::JntImp;
+    msr.robot.power = 0x7f;
+    msr.msr_jnt_pos = ramp(0.1, 0.1);
+    msr.cmd_jnt_pos = ramp(0.1, 0.1);
+    msr.cmd_jnt_pos_fri_offset = ramp(0.01, 0.001);
+  }
+
+  void aim_at(std::uint16_t port) { remote_ = UdpAddress::resolve("127.0.0.1", port); }
+
+  // Sends `msr` with the next sendSeqCount (or the one given).
+  void send() { send_with_seq(static_cast<std::uint16_t>(seq_ + 1)); }
+  void send_with_seq(std::uint16_t seq) {
+    seq_ = seq;
+    msr.send_seq_count = seq;
+    msr.intf.timestamp += 0.001;
+    encode_measurement(msr, bytes_);
+    ASSERT_TRUE(socket_.send_to(remote_, bytes_));
+  }
+  void send_raw(const std::uint8_t* data, std::size_t size) {
+    ASSERT_TRUE(socket_.send_to(remote_, data, size));
+  }
+  MeasurementBytes encoded(std::uint16_t seq) {
+    msr.send_seq_count = seq;
+    encode_measurement(msr, bytes_);
+    return bytes_;
+  }
+
+  // One answer, decoded; false when none comes within the wait.
+  bool receive(FriCommand& out, int wait_ms = 1000) {
+    if (!wait_readable(socket_.fd(), wait_ms)) return false;
+    UdpAddress from;
+    const ssize_t n = socket_.receive(rx_, from);
+    return n > 0 && decode_command(rx_.data(), static_cast<std::size_t>(n), out) == DecodeStatus::Ok;
+  }
+  int count_answers(int wait_ms = 20) {
+    int n = 0;
+    FriCommand c;
+    while (receive(c, wait_ms)) ++n;
+    return n;
+  }
+
+  FriMeasurement msr;
+
+ private:
+  UdpSocket socket_;
+  UdpAddress remote_;
+  MeasurementBytes bytes_{};
+  std::array<std::uint8_t, 2048> rx_{};
+  std::uint16_t seq_ = 100;
+};
+
+// A stand-in for the Cartesian impedance controller: torque = 2 * the joint angles it was given.
+class DoublingController : public Component {
+ public:
+  explicit DoublingController(const std::string& n) : Component(n) {
+    add_port(q_);
+    add_port(tau_);
+  }
+  int64_t runs = 0;
+
+ protected:
+  void updateHook() override {
+    JointVector q;
+    if (q_.read(q) == FlowStatus::NewData) {
+      tau_.write(2.0 * q);
+      ++runs;
+    }
+  }
+
+ private:
+  InputPort<JointVector> q_{"q"};
+  OutputPort<JointVector> tau_{"tau"};
+};
+
+class FriComponentTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fri.set_property("local_port", Value(int64_t{0})));
+    ASSERT_TRUE(fri.set_property("timeout_s", Value(0.1)));
+    ASSERT_TRUE(fri.configure()) << fri.message();
+    ASSERT_NE(fri.bound_port(), 0);
+    krc.aim_at(fri.bound_port());
+    ex.add(&activity);
+    ASSERT_TRUE(fri.start());
+  }
+
+  // One FRI cycle: the KRC sends, the component wakes and answers.
+  void cycle() {
+    krc.send();
+    deliver();
+    step();
+  }
+  // Loopback delivery is fast but not guaranteed instantaneous: wait until the datagram is there.
+  void deliver() { wait_readable(fri.event_fds().at(0), 1000); }
+  void step(double seconds = 0.001) {
+    std::string err;
+    ASSERT_TRUE(ex.step(seconds, err)) << err;
+  }
+  FriCommand answer() {
+    FriCommand c;
+    EXPECT_TRUE(krc.receive(c)) << "no answer";
+    return c;
+  }
+  void write_input(const char* port, const JointVector& v) {
+    std::string err;
+    ASSERT_TRUE(fri.port(port)->host_write(v, err)) << err;
+  }
+  HostMatrix read_output(const char* port) {
+    HostMatrix m;
+    FlowStatus fs;
+    std::string err;
+    EXPECT_TRUE(fri.port(port)->host_read(m, fs, err)) << err;
+    EXPECT_NE(fs, FlowStatus::NoData) << port;
+    return m;
+  }
+  void enter_command_mode() {
+    krc.msr.intf.state = FriState::Command;
+    krc.msr.robot.power = 0x7f;
+  }
+
+  FRIComponent fri{"FRI"};
+  Activity activity{fri, ActivitySpec::event_driven(0.1)};
+  LockstepExecutor ex;
+  FakeKrc krc;
+};
+
+TEST_F(FriComponentTest, EachMeasurementIsAnsweredByExactlyOneCommandReflectingItsSequence) {
+  for (int i = 0; i < 20; ++i) {
+    cycle();
+    FriCommand c = answer();
+    EXPECT_EQ(c.refl_seq_count, krc.msr.send_seq_count);
+    EXPECT_EQ(c.send_seq_count, i + 1);
+    EXPECT_EQ(krc.count_answers(5), 0) << "more than one answer to measurement " << i;
+  }
+  EXPECT_EQ(fri.status().answered, 20u);
+  EXPECT_EQ(fri.state(), TaskState::Running);
+}
+
+TEST_F(FriComponentTest, MonitorModeMirrorsTheRobotWithZeroTorque) {
+  write_input("cmdJntTrq", JointVector::Constant(5.0));  // must not leave the remote in monitor mode
+  cycle();
+  FriCommand c = answer();
+  EXPECT_EQ(c.cmd_flags, kJntImpFlags);
+  const JointVector expected = krc.msr.cmd_jnt_pos + krc.msr.cmd_jnt_pos_fri_offset;
+  EXPECT_LT((c.jnt_pos - expected).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(c.add_jnt_trq, JointVector::Zero());
+  EXPECT_EQ(c.jnt_stiffness, JointVector::Zero());
+  EXPECT_FALSE(fri.status().commanding);
+}
+
+TEST_F(FriComponentTest, CommandModeSendsTheInputPorts) {
+  enter_command_mode();
+  write_input("cmdJntPos", ramp(0.5, 0.0625));
+  write_input("cmdJntTrq", ramp(-3.0, 0.5));
+  write_input("cmdJntStiff", JointVector::Constant(0.0));
+  write_input("cmdJntDamp", JointVector::Constant(0.0));
+  cycle();
+  FriCommand c = answer();
+  EXPECT_EQ(c.cmd_flags, kJntImpFlags);
+  EXPECT_EQ(c.jnt_pos, ramp(0.5, 0.0625));
+  EXPECT_EQ(c.add_jnt_trq, ramp(-3.0, 0.5));
+  EXPECT_EQ(c.jnt_stiffness, JointVector::Zero());
+  EXPECT_EQ(c.jnt_damping, JointVector::Zero());
+  EXPECT_TRUE(fri.status().commanding);
+}
+
+TEST_F(FriComponentTest, AnInputThatNeverReceivedDataIsReplacedByTheMirror) {
+  enter_command_mode();
+  write_input("cmdJntTrq", JointVector::Constant(1.5));
+  cycle();
+  FriCommand c = answer();
+  EXPECT_EQ(c.add_jnt_trq, JointVector::Constant(1.5));
+  const JointVector mirror_pos = krc.msr.cmd_jnt_pos + krc.msr.cmd_jnt_pos_fri_offset;
+  EXPECT_LT((c.jnt_pos - mirror_pos).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(c.jnt_stiffness, JointVector::Zero());
+  EXPECT_LT((c.jnt_damping - JointVector::Constant(0.7)).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST_F(FriComponentTest, WithDrivesOffTheRemoteMirrorsEvenInCommandMode) {
+  enter_command_mode();
+  krc.msr.robot.power = 0;
+  write_input("cmdJntTrq", JointVector::Constant(4.0));
+  cycle();
+  EXPECT_EQ(answer().add_jnt_trq, JointVector::Zero());
+}
+
+TEST_F(FriComponentTest, ANonFiniteInputIsNotSentAndStopsCommanding) {
+  enter_command_mode();
+  JointVector bad = JointVector::Zero();
+  bad(3) = std::numeric_limits<double>::quiet_NaN();
+  write_input("cmdJntTrq", bad);
+  cycle();
+  FriCommand c = answer();
+  EXPECT_EQ(c.add_jnt_trq, JointVector::Zero());
+  EXPECT_EQ(fri.state(), TaskState::RunTimeError);
+  EXPECT_NE(fri.message().find("cmdJntTrq"), std::string::npos) << fri.message();
+  EXPECT_EQ(fri.status().nonfinite_inputs, 1u);
+}
+
+TEST(FriComponentSlaves, TheControllersRunBetweenPublishingAndAnsweringTheSameMeasurement) {
+  FRIComponent fri("FRI");
+  DoublingController ctrl("impedance");
+  std::string err;
+  ASSERT_TRUE(fri.port("msrJntPos")->connect_to(*ctrl.port("q"), ConnPolicy::data(), err)) << err;
+  ASSERT_TRUE(ctrl.port("tau")->connect_to(*fri.port("cmdJntTrq"), ConnPolicy::data(), err)) << err;
+  ASSERT_TRUE(fri.set_property("local_port", Value(int64_t{0})));
+  Activity master(fri, ActivitySpec::event_driven(0.1));
+  Activity slave(ctrl, ActivitySpec::slave("FRI"));
+  master.add_slave(&slave);
+  slave.set_master(&master);
+  ASSERT_TRUE(fri.configure());
+  ASSERT_TRUE(ctrl.configure());
+  ASSERT_TRUE(fri.start());
+  ASSERT_TRUE(ctrl.start());
+  LockstepExecutor ex;
+  ex.add(&master);
+  FakeKrc krc;
+  krc.aim_at(fri.bound_port());
+  krc.msr.intf.state = FriState::Command;
+  for (int i = 0; i < 5; ++i) {
+    krc.msr.msr_jnt_pos = ramp(0.25 * i, 0.125);
+    krc.send();
+    wait_readable(fri.event_fds().at(0), 1000);
+    ASSERT_TRUE(ex.step(0.001, err)) << err;
+    FriCommand c;
+    ASSERT_TRUE(krc.receive(c));
+    EXPECT_EQ(c.add_jnt_trq, 2.0 * ramp(0.25 * i, 0.125)) << "cycle " << i;
+  }
+  EXPECT_EQ(ctrl.runs, 5);
+}
+
+TEST_F(FriComponentTest, TheHandshakeRaisesTheRequestUntilTheKrcAcknowledges) {
+  cycle();
+  EXPECT_EQ(answer().krl.bool_data & kKrlHandshakeBit, 0);
+  EXPECT_EQ(std::get<std::string>(fri.call("handshake_outcome", {})), "none");
+
+  EXPECT_TRUE(std::get<bool>(fri.call("request_command_mode", {})));
+  EXPECT_FALSE(std::get<bool>(fri.call("request_monitor_mode", {})));  // one at a time
+  cycle();
+  FriCommand c = answer();
+  EXPECT_EQ(c.krl.int_data[0], kKrlRequestCommandMode);
+  EXPECT_EQ(c.krl.bool_data & kKrlHandshakeBit, kKrlHandshakeBit);
+  EXPECT_EQ(std::get<std::string>(fri.call("handshake_outcome", {})), "pending");
+
+  // The KRC executes FRISTART and acknowledges; the remote lowers its bit.
+  krc.msr.krl.bool_data = kKrlHandshakeBit;
+  enter_command_mode();
+  cycle();
+  EXPECT_EQ(answer().krl.bool_data & kKrlHandshakeBit, 0);
+  EXPECT_EQ(std::get<std::string>(fri.call("handshake_outcome", {})), "accepted");
+  EXPECT_FALSE(std::get<bool>(fri.call("request_monitor_mode", {})));  // until the KRC lowers its ack
+
+  krc.msr.krl.bool_data = 0;
+  cycle();
+  answer();
+  EXPECT_TRUE(std::get<bool>(fri.call("request_monitor_mode", {})));
+  cycle();
+  c = answer();
+  EXPECT_EQ(c.krl.int_data[0], kKrlRequestMonitorMode);
+  EXPECT_EQ(c.krl.bool_data & kKrlHandshakeBit, kKrlHandshakeBit);
+}
+
+TEST_F(FriComponentTest, MalformedDatagramsAreRefusedCountedAndNotAnswered) {
+  MeasurementBytes good = krc.encoded(7);
+  krc.send_raw(good.data(), kMeasurementSize - 1);  // short
+  deliver();
+  step();
+  std::array<std::uint8_t, 1000> longer{};
+  std::copy(good.begin(), good.end(), longer.begin());
+  krc.send_raw(longer.data(), longer.size());  // long: must not be cut to a plausible 916
+  deliver();
+  step();
+  MeasurementBytes wrong_id = good;
+  test::WireWriter(wrong_id.data()).u16(6, kCommandDatagramId);
+  krc.send_raw(wrong_id.data(), wrong_id.size());
+  deliver();
+  step();
+  MeasurementBytes nan = good;
+  test::WireWriter(nan.data()).f32(216 + 8, std::numeric_limits<float>::quiet_NaN());
+  krc.send_raw(nan.data(), nan.size());
+  deliver();
+  step();
+  EXPECT_EQ(krc.count_answers(), 0);
+
+  const FriStatus& s = fri.status();
+  EXPECT_EQ(s.received, 4u);
+  EXPECT_EQ(s.rejected, 4u);
+  EXPECT_EQ(s.rejected_size, 2u);
+  EXPECT_EQ(s.rejected_id, 1u);
+  EXPECT_EQ(s.rejected_nonfinite, 1u);
+  EXPECT_EQ(s.answered, 0u);
+
+  cycle();
+  EXPECT_EQ(answer().refl_seq_count, krc.msr.send_seq_count);
+}
+
+TEST_F(FriComponentTest, StaleAndDuplicateMeasurementsAreCountedAndNotAnswered) {
+  const std::uint16_t seqs[] = {10, 11, 11, 9, 12};
+  int answers = 0;
+  for (std::uint16_t s : seqs) {
+    krc.send_with_seq(s);
+    deliver();
+    step();
+    FriCommand c;
+    if (krc.receive(c, 20)) {
+      ++answers;
+      EXPECT_EQ(c.refl_seq_count, s);
+    }
+  }
+  EXPECT_EQ(answers, 3);
+  EXPECT_EQ(fri.status().duplicate, 1u);
+  EXPECT_EQ(fri.status().stale, 1u);
+}
+
+TEST_F(FriComponentTest, OfSeveralWaitingMeasurementsOnlyTheNewestIsAnswered) {
+  krc.send();
+  krc.send();
+  krc.send();
+  deliver();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // all three in the socket
+  step();
+  FriCommand c = answer();
+  EXPECT_EQ(krc.count_answers(), 0);
+  EXPECT_EQ(c.refl_seq_count, krc.msr.send_seq_count);
+  EXPECT_EQ(fri.status().superseded, 2u);
+  EXPECT_EQ(fri.status().answered, 1u);
+}
+
+TEST_F(FriComponentTest, SilenceLongerThanTheTimeoutIsARunTimeErrorThatNeedsRecover) {
+  enter_command_mode();
+  write_input("cmdJntTrq", JointVector::Constant(2.0));
+  cycle();
+  EXPECT_EQ(answer().add_jnt_trq, JointVector::Constant(2.0));
+  step(0.2);
+  ASSERT_EQ(fri.state(), TaskState::RunTimeError);
+  EXPECT_NE(fri.message().find("no FRI measurement for 0.10"), std::string::npos) << fri.message();
+  EXPECT_EQ(fri.status().timeouts, 1u);
+
+  // Measurements come back: answered, but with the mirror only, and no automatic recovery.
+  for (int i = 0; i < 3; ++i) {
+    cycle();
+    EXPECT_EQ(answer().add_jnt_trq, JointVector::Zero());
+  }
+  EXPECT_EQ(fri.state(), TaskState::RunTimeError);
+
+  ASSERT_TRUE(fri.recover());
+  write_input("cmdJntTrq", JointVector::Constant(3.0));
+  cycle();
+  EXPECT_EQ(answer().add_jnt_trq, JointVector::Constant(3.0));
+  EXPECT_EQ(fri.state(), TaskState::Running);
+}
+
+TEST_F(FriComponentTest, NoMeasurementAtAllAfterStartIsATimeoutToo) {
+  step(0.099);
+  EXPECT_EQ(fri.state(), TaskState::Running);
+  step(0.01);
+  EXPECT_EQ(fri.state(), TaskState::RunTimeError);
+  EXPECT_NE(fri.message().find("no FRI measurement for 0.100 s on 127.0.0.1:"), std::string::npos)
+      << fri.message();
+}
+
+TEST_F(FriComponentTest, MeasurementsQueuedWhileStoppedAreDiscardedAtStart) {
+  cycle();
+  answer();
+  ASSERT_TRUE(fri.stop());
+  for (int i = 0; i < 5; ++i) krc.send();
+  deliver();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fri.start());
+  step();
+  EXPECT_EQ(krc.count_answers(), 0);
+  cycle();
+  EXPECT_EQ(answer().refl_seq_count, krc.msr.send_seq_count);
+  EXPECT_EQ(krc.count_answers(), 0);
+}
+
+TEST_F(FriComponentTest, PortsCarryTheMeasurementInProjectConventions) {
+  // Hand-written wire bytes: estExtTcpFT is Fx Fy Fz Tz Ty Tx, jacobian rows X Y Z RZ RY RX.
+  MeasurementBytes b = krc.encoded(1);
+  test::WireWriter w(b.data());
+  const float wire_ft[6] = {1, 2, 3, 6, 5, 4};
+  for (int k = 0; k < 6; ++k) w.f32(500 + 4 * k, wire_ft[k]);
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 7; ++c) w.f32(524 + 4 * (r * 7 + c), static_cast<float>(10 * r + c));
+  const float frame[12] = {0, -1, 0, 0.5f, 1, 0, 0, 0.25f, 0, 0, 1, 0.125f};
+  for (int k = 0; k < 12; ++k) w.f32(244 + 4 * k, frame[k]);
+  krc.send_raw(b.data(), b.size());
+  deliver();
+  step();
+  answer();
+
+  EXPECT_EQ(read_output("estExtTcpFT"), (Vector6() << 1, 2, 3, 4, 5, 6).finished());
+  const HostMatrix j = read_output("jacobian");
+  const int wire_row_of[6] = {0, 1, 2, 5, 4, 3};  // x y z ax ay az <- wire rows
+  for (int r = 0; r < 6; ++r) EXPECT_EQ(j(r, 0), 10.0 * wire_row_of[r]) << "row " << r;
+  Eigen::Isometry3d expected = Eigen::Isometry3d::Identity();
+  expected.linear() << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  expected.translation() << 0.5, 0.25, 0.125;
+  EXPECT_EQ(read_output("msrCartPos"), expected.matrix());
+}
+
+TEST_F(FriComponentTest, JointVelocityIsTheDifferenceOverTheSampleTime) {
+  cycle();
+  answer();
+  EXPECT_EQ(read_output("msrJntVel"), HostMatrix(JointVector::Zero()));  // nothing to differentiate
+  krc.msr.msr_jnt_pos += JointVector::Constant(0.0005);
+  cycle();
+  answer();
+  EXPECT_LT((read_output("msrJntVel") - HostMatrix(JointVector::Constant(0.5))).cwiseAbs().maxCoeff(),
+            1e-3);  // float32 angles: ~1e-7 rad over 1 ms
+  // One packet lost: the same displacement over two sample times.
+  krc.msr.msr_jnt_pos += JointVector::Constant(0.0005);
+  krc.send_with_seq(static_cast<std::uint16_t>(krc.msr.send_seq_count + 2));
+  deliver();
+  step();
+  krc.count_answers();
+  EXPECT_LT((read_output("msrJntVel") - HostMatrix(JointVector::Constant(0.25))).cwiseAbs().maxCoeff(),
+            1e-3);
+}
+
+TEST_F(FriComponentTest, StatusReachesTheHostAsAFlatVectorInTheDocumentedOrder) {
+  enter_command_mode();
+  krc.msr.intf.latency = 0.002;
+  cycle();
+  answer();
+  const HostMatrix s = read_output("friStatus");
+  ASSERT_EQ(s.size(), kFriStatusFieldCount);
+  EXPECT_EQ(std::string(kFriStatusFieldNames[1]), "state");
+  EXPECT_EQ(s(1), 2.0);
+  EXPECT_EQ(s(3), 3.0);  // JNT_IMP
+  EXPECT_NEAR(s(8), 0.002, 1e-9);
+  EXPECT_EQ(s(12), 1.0);  // received
+  EXPECT_EQ(s(22), 1.0);  // answered
+  EXPECT_EQ(fri.port("friStatus")->type_name(), "FriStatus");
+}
+
+TEST_F(FriComponentTest, ThePerCyclePathAllocatesNothing) {
+  enter_command_mode();
+  write_input("cmdJntTrq", JointVector::Constant(1.0));
+  for (int i = 0; i < 10; ++i) {  // warm up
+    cycle();
+    krc.count_answers(0);
+  }
+  std::string err;
+  FriCommand c;
+  int answered = 0;
+  const long before = g_allocations.load();
+  for (int i = 0; i < 500; ++i) {
+    krc.send();
+    wait_readable(fri.event_fds().at(0), 1000);
+    if (!ex.step(0.001, err)) break;
+    if (krc.receive(c)) ++answered;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(answered, 500);
+}
+
+TEST(FriComponentRealTime, OnItsOwnThreadItAnswersEveryMeasurementAndRunsOperationsBetweenCycles) {
+  FRIComponent fri("FRI");
+  ASSERT_TRUE(fri.set_property("local_port", Value(int64_t{0})));
+  ASSERT_TRUE(fri.configure());
+  ASSERT_TRUE(fri.start());
+  Activity activity(fri, ActivitySpec::event_driven(0.1));
+  activity.start_thread();
+  std::atomic<int> answered{0}, raised{0};
+  std::atomic<bool> requested{false};
+  std::thread krc_thread([&] {
+    FakeKrc krc;
+    krc.aim_at(fri.bound_port());
+    for (int i = 0; i < 200; ++i) {
+      krc.send();
+      FriCommand c;
+      if (krc.receive(c) && c.refl_seq_count == krc.msr.send_seq_count) ++answered;
+      if (c.krl.bool_data & kKrlHandshakeBit) ++raised;
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  requested = std::get<bool>(fri.call("request_command_mode", {}));
+  krc_thread.join();
+  activity.stop_thread();
+  EXPECT_EQ(answered, 200);
+  EXPECT_TRUE(requested);
+  EXPECT_GT(raised, 0);  // the fake KRC never acknowledges, so the request stays up
+  EXPECT_EQ(fri.state(), TaskState::Running) << fri.message();
+}
+
+TEST(FriComponentConfigure, ATakenPortIsRefusedNamingHostAndPort) {
+  UdpSocket squatter;
+  squatter.bind("127.0.0.1", 0);
+  FRIComponent fri("FRI");
+  ASSERT_TRUE(fri.set_property("local_port", Value(int64_t{squatter.local_port()})));
+  Result r = fri.configure();
+  EXPECT_FALSE(r);
+  EXPECT_NE(r.message.find("127.0.0.1:" + std::to_string(squatter.local_port())), std::string::npos)
+      << r.message;
+  EXPECT_EQ(fri.state(), TaskState::PreOperational);
+}
+
+TEST(FriComponentConfigure, PropertiesAreValidated) {
+  FRIComponent fri("FRI");
+  EXPECT_FALSE(fri.set_property("local_port", Value(int64_t{70000})));
+  EXPECT_FALSE(fri.set_property("velocity_filter", Value(1.0)));
+  EXPECT_TRUE(fri.set_property("velocity_filter", Value(0.5)));
+  EXPECT_FALSE(fri.set_property("timeout_s", Value(0.0)));
+  EXPECT_EQ(fri.property("local_port")->get_text(), "49938");
+}
+
+TEST(FriComponentConfigure, CleanupReleasesTheSocketAndItsWakeUp) {
+  FRIComponent fri("FRI");
+  ASSERT_TRUE(fri.set_property("local_port", Value(int64_t{0})));
+  ASSERT_TRUE(fri.configure());
+  ASSERT_TRUE(fri.configure());  // reconfigure: one socket, one wake-up
+  EXPECT_EQ(fri.event_fds().size(), 1u);
+  ASSERT_TRUE(fri.cleanup());
+  EXPECT_TRUE(fri.event_fds().empty());
+  EXPECT_EQ(fri.bound_port(), 0);
+}
+
+TEST(FriComponentFactory, RegistersAsFRIComponent) {
+  register_components();
+  ASSERT_TRUE(ComponentFactory::instance().has("FRIComponent"));
+  auto c = ComponentFactory::instance().create("FRIComponent", "FRI");
+  EXPECT_NE(c->port("estExtTcpFT"), nullptr);
+}
+
+TEST(UdpSocket, ReceiveNeverBlocksAndReportsTheWholeLengthOfALongDatagram) {
+  UdpSocket a, b;
+  a.bind("127.0.0.1", 0);
+  b.bind("127.0.0.1", 0);
+  std::array<std::uint8_t, 16> buf{};
+  UdpAddress from;
+  EXPECT_EQ(b.receive(buf, from), -1);
+  EXPECT_EQ(b.last_error(), 0);
+  std::array<std::uint8_t, 40> big{};
+  ASSERT_TRUE(a.send_to(b.local_address(), big));
+  ASSERT_TRUE(wait_readable(b.fd(), 1000));
+  EXPECT_EQ(b.receive(buf, from), 40);
+  EXPECT_EQ(from.port(), a.local_port());
+  EXPECT_EQ(from.to_string(), "127.0.0.1:" + std::to_string(a.local_port()));
+}
+
+TEST(UdpSocket, ABadHostIsRefusedNamingHostAndPort) {
+  UdpSocket s;
+  try {
+    s.bind("no.such.host", 4242);
+    FAIL() << "bind succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no.such.host:4242"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace safedoor::fri
