@@ -1,0 +1,122 @@
+"""The safe door-opening strategy of Winiarski et al. (2013), section 3.3: equations (15)-(18).
+
+Every task period the strategy reads the measured tool pose 0_E T and the measured force F_z along the
+tool's z axis (positive when the door resists the pull), evaluates the predicate P of (16)-(17) and
+commands the velocity of (18) along z. It knows neither the hinge side nor the hinge position: the same
+code opens left and right doors of any width, because it only pulls along the tool's own z axis and
+stays compliant in every other direction (15).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+class ParameterError(ValueError):
+    """A strategy parameter is out of its domain; the message names it."""
+
+
+@dataclass(frozen=True)
+class StrategyParams:
+    v_max_mps: float = 0.04        # the maximum speed along z, r_dot[z]
+    f_brake_n: float = 10.0        # braking threshold F_0 of (18)
+    f_limit_n: float = 20.0        # motion termination threshold F_l of (17), (18)
+    stiffness_n_per_m: float = 4000.0   # K_c[z] of (15)
+    damping_ns_per_m: float = 80.0      # B_c[z] of (15)
+    period_s: float = 0.01         # task period [t]
+    ramp_s: float = 0.0            # optional velocity ramp (not in the paper): 0 keeps (18) exact
+
+    def validate(self) -> "StrategyParams":
+        checks = [
+            (self.v_max_mps > 0, "v_max_mps", "must be > 0"),
+            (self.f_brake_n >= 0, "f_brake_n", "must be >= 0"),
+            (self.f_limit_n > self.f_brake_n, "f_limit_n", f"must be above f_brake_n ({self.f_brake_n})"),
+            (self.stiffness_n_per_m > 0, "stiffness_n_per_m", "must be > 0"),
+            (self.damping_ns_per_m >= 0, "damping_ns_per_m", "must be >= 0"),
+            (self.period_s > 0, "period_s", "must be > 0"),
+            (self.ramp_s >= 0, "ramp_s", "must be >= 0"),
+        ]
+        for ok, name, why in checks:
+            value = getattr(self, name)
+            if not (ok and np.isfinite(value)):
+                raise ParameterError(f"{name} = {value}: {why}")
+        return self
+
+
+@dataclass
+class Command:
+    """What the task layer sends to the trajectory generator (the paper's outputs of c)."""
+
+    velocity: np.ndarray       # E(D r_dot_d), x y z ax ay az
+    stiffness: np.ndarray      # K_c
+    damping: np.ndarray        # B_c
+    force: np.ndarray          # E F_d, always zero here
+    tool: np.ndarray           # W_T_E, 4x4, constant during the task
+    segment_time_s: float
+
+
+@dataclass
+class StepResult:
+    command: Command
+    predicate: bool            # P() of (17)
+    reason: str                # "" while moving; "angle" or "force" once P holds
+    normal_dot: float          # N^{i0} . N^i of (17)
+
+
+def braking_velocity(f_z: float, p: StrategyParams) -> float:
+    """Equation (18): full speed up to F_0, then linearly slower, zero beyond F_l."""
+    if f_z <= p.f_brake_n:
+        return p.v_max_mps
+    if f_z <= p.f_limit_n:
+        return p.v_max_mps * (1.0 - (f_z - p.f_brake_n) / (p.f_limit_n - p.f_brake_n))
+    return 0.0
+
+
+def door_normal(tool_pose: np.ndarray) -> np.ndarray:
+    """Equation (16): N = the third column of 0_E T, the tool's z axis in the base frame."""
+    return np.asarray(tool_pose, dtype=float)[:3, 2].copy()
+
+
+@dataclass
+class DoorOpeningStrategy:
+    params: StrategyParams
+    tool: np.ndarray = field(default_factory=lambda: np.eye(4))
+    _n0: np.ndarray | None = None
+    _t0: float | None = None
+
+    def __post_init__(self) -> None:
+        self.params.validate()
+        self.tool = np.asarray(self.tool, dtype=float)
+        if self.tool.shape != (4, 4):
+            raise ParameterError(f"tool: expected a 4x4 homogeneous matrix, got shape {self.tool.shape}")
+
+    def _command(self, v_z: float) -> Command:
+        p = self.params
+        velocity = np.zeros(6)
+        velocity[2] = v_z
+        stiffness = np.zeros(6)   # (15): compliant in x, y, ax, ay, az
+        damping = np.zeros(6)
+        stiffness[2] = p.stiffness_n_per_m
+        damping[2] = p.damping_ns_per_m
+        return Command(velocity, stiffness, damping, np.zeros(6), self.tool, p.period_s)
+
+    def hold(self) -> Command:
+        """Zero velocity with the task's impedance: the arm stays impedance-controlled on z."""
+        return self._command(0.0)
+
+    def step(self, t: float, tool_pose: np.ndarray, f_z: float) -> StepResult:
+        """One task period at time t: the predicate (16)-(17), then the velocity (18)."""
+        n = door_normal(tool_pose)
+        if self._n0 is None:
+            self._n0, self._t0 = n, t
+        dot = float(self._n0 @ n)
+        p = self.params
+        if dot <= 0.0:
+            return StepResult(self.hold(), True, "angle", dot)
+        if f_z >= p.f_limit_n:
+            return StepResult(self.hold(), True, "force", dot)
+        v = braking_velocity(f_z, p)
+        if p.ramp_s > 0:  # optional: limits the start-up overshoot of the underdamped impedance
+            v *= min(1.0, (t - self._t0) / p.ramp_s)
+        return StepResult(self._command(v), False, "", dot)
