@@ -13,6 +13,9 @@
 #ifdef SAFEDOOR_HAS_LWR_SIM
 #include "lwr_sim/register.hpp"
 #endif
+#ifdef SAFEDOOR_HAS_DIAGNOSTICS
+#include "diagnostics/register.hpp"
+#endif
 
 namespace safedoor {
 
@@ -28,6 +31,9 @@ void register_all_components() {
 #endif
 #ifdef SAFEDOOR_HAS_LWR_SIM
     sim::register_components();
+#endif
+#ifdef SAFEDOOR_HAS_DIAGNOSTICS
+    diag::register_components();
 #endif
   });
 }

@@ -81,6 +81,9 @@ class Component {
   Activity* activity() const { return activity_; }
   // Time of the current cycle: simulated in lockstep, CLOCK_MONOTONIC in real time. Seconds.
   double time_s() const;
+  // The other components of the deployment, in declaration order (set by the deployment), so that a
+  // supervisor such as Diagnostics can read their state and cycle statistics (both thread-safe).
+  const std::vector<const Component*>& peers() const { return peers_; }
   // File descriptors whose readability should wake an event-driven activity (for example a UDP socket).
   const std::vector<int>& event_fds() const { return event_fds_; }
 
@@ -121,6 +124,7 @@ class Component {
  private:
   friend class Deployment;
   void set_name(std::string n) { name_ = std::move(n); }
+  void set_peers(std::vector<const Component*> p) { peers_ = std::move(p); }
   void add_property_base(std::unique_ptr<PropertyBase> p);
   void set_message(const char* text) noexcept;
   Result enter(TaskState from_ok1, TaskState from_ok2, TaskState to, const char* verb, bool (Component::*hook)());
@@ -134,6 +138,7 @@ class Component {
   std::vector<PortBase*> ports_;
   std::vector<std::unique_ptr<Operation>> operations_;
   std::vector<int> event_fds_;
+  std::vector<const Component*> peers_;
   Activity* activity_ = nullptr;
   bool slaves_ran_ = false;
 

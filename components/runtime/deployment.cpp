@@ -245,6 +245,14 @@ std::unique_ptr<Deployment> Deployment::load(const std::string& path, const std:
         if (p->is_input() && p->is_event_port()) p->set_trigger(&a->trigger());
     d->executor_.add(a.get());
   }
+  std::vector<const Component*> all;
+  for (auto& c : built) all.push_back(c.get());
+  for (auto& c : built) {
+    std::vector<const Component*> others;
+    for (const Component* o : all)
+      if (o != c.get()) others.push_back(o);
+    c->set_peers(std::move(others));
+  }
   d->components_ = std::move(built);
   d->specs_ = std::move(spec.components);
   return d;

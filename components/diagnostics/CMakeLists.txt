@@ -1,0 +1,3 @@
+add_library(safedoor_diagnostics STATIC diagnostics.cpp)
+target_include_directories(safedoor_diagnostics PUBLIC ${PROJECT_SOURCE_DIR}/components)
+target_link_libraries(safedoor_diagnostics PUBLIC safedoor_runtime safedoor_fri)

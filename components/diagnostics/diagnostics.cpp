@@ -1,0 +1,158 @@
+#include "diagnostics/diagnostics.hpp"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+
+#include "runtime/activity.hpp"
+#include "runtime/factory.hpp"
+
+namespace safedoor::diag {
+
+Diagnostics::Diagnostics(const std::string& name) : Component(name) {
+  add_property("force_limit_n", force_limit_n_, "ERROR when the tool force exceeds this", "N").range(0.1, 1000);
+  add_property("speed_limit_mps", speed_limit_mps_, "ERROR when the tool speed exceeds this", "m/s").range(0.001, 10);
+  add_property("quality_warn_below", quality_warn_below_, "WARN when FRI quality is below (0..3; 2 = OK)").range(0, 3);
+  add_port(fri_in_);
+  add_port(wrench_in_);
+  add_port(twist_in_);
+  add_port(saturated_in_);
+  add_port(watchdog_in_);
+  add_port(record_out_);
+  add_port(level_out_);
+  add_operation("message", [this](const std::vector<Value>&) { return Value(std::string(message_)); },
+                "the latest finding, e.g. 'WARN: FRI quality BAD'; 'OK' when all is well");
+  add_operation("report", [this](const std::vector<Value>&) { return Value(std::string(report_)); },
+                "every component's state and cycle timing, one line each, as of the last period");
+  add_operation("field_names", [](const std::vector<Value>&) {
+    std::string out;
+    for (const char* n : kDiagnosticsFieldNames) out += (out.empty() ? "" : " ") + std::string(n);
+    return Value(out);
+  }, "the names of the record's fields, in order");
+  add_operation("reset_peaks", [this](const std::vector<Value>&) {
+    record_.peak_force_z_n = record_.peak_force_n = record_.peak_speed_z_mps = record_.peak_speed_mps = 0;
+    record_.min_quality = 3;
+    return Value{};
+  }, "start the peak and minimum trackers again");
+}
+
+bool Diagnostics::configureHook() {
+  if (activity() && activity()->kind() != ActivityKind::Periodic)
+    return fail("Diagnostics needs a PeriodicActivity (50 ms is usual), not a " +
+                std::string(to_string(activity()->kind())));
+  return true;
+}
+
+bool Diagnostics::startHook() {
+  record_ = DiagnosticsRecord{};
+  record_.min_quality = 3;
+  record_.peak_force_z_n = -INFINITY;
+  seen_command_mode_ = false;
+  std::snprintf(message_, sizeof message_, "OK");
+  return true;
+}
+
+void Diagnostics::raise(Level level, const char* fmt, ...) noexcept {
+  if (level < level_) return;  // keep the worst finding of this period
+  level_ = level;
+  char text[200];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(text, sizeof text, fmt, args);
+  va_end(args);
+  std::snprintf(message_, sizeof message_, "%s: %s", to_string(level), text);
+}
+
+void Diagnostics::check_components() noexcept {
+  int in_error = 0;
+  uint64_t overruns = 0;
+  std::size_t used = 0;
+  report_[0] = '\0';
+  for (const Component* c : peers()) {
+    TaskState s = c->state();
+    ActivityStats st = c->activity() ? c->activity()->stats() : ActivityStats{};
+    overruns += st.overruns;
+    if (used < sizeof report_)
+      used += static_cast<std::size_t>(std::snprintf(
+          report_ + used, sizeof report_ - used, "%s (%s): %s, %llu cycles, mean %.1f us, max %.1f us, %llu overruns\n",
+          c->name().c_str(), c->type().c_str(), to_string(s), static_cast<unsigned long long>(st.cycles),
+          st.mean_s * 1e6, st.max_s * 1e6, static_cast<unsigned long long>(st.overruns)));
+    if (s == TaskState::RunTimeError || s == TaskState::Exception) {
+      ++in_error;
+      // message() copies into a std::string: acceptable here, 20 times a second, off the 1 ms path.
+      raise(Level::Error, "%s is in %s: %s", c->name().c_str(), to_string(s), c->message().c_str());
+    }
+  }
+  if (static_cast<double>(overruns) > record_.overruns)
+    raise(Level::Warn, "activities overran their periods (%llu in all)", static_cast<unsigned long long>(overruns));
+  record_.components_in_error = in_error;
+  record_.overruns = static_cast<double>(overruns);
+}
+
+void Diagnostics::updateHook() {
+  level_ = Level::Ok;
+  std::snprintf(message_, sizeof message_, "OK");
+
+  fri::FriStatus fri;
+  if (fri_in_.read(fri) != FlowStatus::NoData) {
+    record_.fri_state = static_cast<double>(fri.state);
+    record_.fri_quality = static_cast<double>(fri.quality);
+    record_.answer_rate = fri.answer_rate;
+    record_.latency_s = fri.latency_s;
+    record_.jitter_s = fri.jitter_s;
+    record_.miss_rate = fri.miss_rate;
+    record_.miss_counter = fri.miss_counter;
+    record_.rejected_packets = static_cast<double>(fri.rejected);
+    if (fri.state == fri::FriState::Command) seen_command_mode_ = true;
+    if (seen_command_mode_) record_.min_quality = std::min(record_.min_quality, record_.fri_quality);
+    static const char* kQuality[] = {"UNACCEPTABLE", "BAD", "OK", "PERFECT"};
+    int q = static_cast<int>(fri.quality);
+    if (seen_command_mode_ && fri.state != fri::FriState::Command)
+      raise(Level::Error, "the KRC left command mode (FRI quality %s)", kQuality[q & 3]);
+    else if (record_.fri_quality < quality_warn_below_)
+      raise(Level::Warn, "FRI quality %s (answer rate %.2f, %u misses)", kQuality[q & 3], fri.answer_rate,
+            fri.miss_counter);
+  }
+
+  Vector6 w, v;
+  while (wrench_in_.read(w) == FlowStatus::NewData) {
+    record_.force_z_n = w(2);
+    record_.peak_force_z_n = std::max(record_.peak_force_z_n, w(2));
+    record_.peak_force_n = std::max(record_.peak_force_n, w.head<3>().norm());
+    record_.wrench_samples += 1;
+  }
+  while (twist_in_.read(v) == FlowStatus::NewData) {
+    record_.speed_z_mps = v(2);
+    record_.peak_speed_z_mps = std::max(record_.peak_speed_z_mps, std::abs(v(2)));
+    record_.peak_speed_mps = std::max(record_.peak_speed_mps, v.head<3>().norm());
+  }
+  if (record_.peak_force_n > force_limit_n_)
+    raise(Level::Error, "tool force %.1f N above the safety limit %.1f N", record_.peak_force_n, force_limit_n_);
+  if (record_.peak_speed_mps > speed_limit_mps_)
+    raise(Level::Error, "tool speed %.3f m/s above the safety limit %.3f m/s", record_.peak_speed_mps, speed_limit_mps_);
+
+  int64_t sat = 0;
+  if (saturated_in_.read(sat) != FlowStatus::NoData) {
+    if (static_cast<double>(sat) > record_.saturated_cycles)
+      raise(Level::Warn, "joint torques clamped to the LWR4+ limits (%lld cycles)", static_cast<long long>(sat));
+    record_.saturated_cycles = static_cast<double>(sat);
+  }
+  bool wd = false;
+  if (watchdog_in_.read(wd) != FlowStatus::NoData) {
+    record_.watchdog_tripped = wd ? 1.0 : 0.0;
+    if (wd) raise(Level::Warn, "no task command within the watchdog time: velocity zeroed");
+  }
+  check_components();
+
+  record_.level = static_cast<double>(level_);
+  record_out_.write(record_);
+  level_out_.write(static_cast<int64_t>(level_));
+}
+
+void register_components() {
+  ComponentFactory::instance().add<Diagnostics>(
+      "Diagnostics", "periodic supervisor: FRI link, component states and timing, saturation, force and speed monitors");
+}
+
+}  // namespace safedoor::diag

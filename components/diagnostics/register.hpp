@@ -1,0 +1,6 @@
+#pragma once
+
+namespace safedoor::diag {
+// Registers Diagnostics in ComponentFactory::instance().
+void register_components();
+}  // namespace safedoor::diag
