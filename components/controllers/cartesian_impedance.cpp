@@ -1,0 +1,155 @@
+#include "controllers/cartesian_impedance.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+
+#include "controllers/impedance_law.hpp"
+#include "kinematics/lwr_kinematics.hpp"
+
+namespace safedoor::control {
+namespace {
+
+// $SAFEDOOR_SOURCE_DIR, else the source tree this was built from.
+std::string default_urdf_path() {
+  const char* env = std::getenv("SAFEDOOR_SOURCE_DIR");
+#ifdef SAFEDOOR_SOURCE_DIR
+  const std::string root = env && *env ? env : SAFEDOOR_SOURCE_DIR;
+#else
+  const std::string root = env && *env ? env : ".";
+#endif
+  return root + "/models/lwr4plus.urdf";
+}
+
+}  // namespace
+
+CartesianImpedance::CartesianImpedance(const std::string& name)
+    : Component(name), urdf_path_(default_urdf_path()), torque_limits_(lwr_torque_limits()) {
+  add_property("urdf_path", urdf_path_, "robot model (default: $SAFEDOOR_SOURCE_DIR/models/lwr4plus.urdf)");
+  add_property("tip_link", tip_link_, "URDF link of the wrist frame W, where FRI's msrCartPos is");
+  add_property("nullspace_damping", nullspace_damping_, "damping of the elbow's self-motion; 0 = off", "Nms/rad")
+      .range(0.0, 100.0);
+  add_property("torque_limits", torque_limits_, "|τ| limits, A1..A7", "Nm").range(0.0, 1000.0);
+  add_property("period_s", period_s_, "cycle Δι of (11), the FRI cycle of the KRC", "s").range(1e-5, 1.0);
+  add_property("jacobian_tolerance", jacobian_tolerance_,
+               "RunTimeError when an element of J differs from the KRC's by more; 0 = report only")
+      .range(0.0, 10.0);
+  add_port(setpoint_in_);
+  add_port(q_in_);
+  add_port(jacobian_in_);
+  add_port(wrench_in_);
+  add_port(torque_out_);
+  add_port(q_out_);
+  add_port(stiffness_out_);
+  add_port(damping_out_);
+  add_port(tool_pose_out_);
+  add_port(tool_wrench_out_);
+  add_port(tool_twist_out_);
+  add_port(saturated_out_);
+  add_port(saturated_cycles_out_);
+  add_port(jacobian_mismatch_out_);
+}
+
+CartesianImpedance::~CartesianImpedance() = default;
+
+bool CartesianImpedance::configureHook() {
+  try {
+    kinematics_ = std::make_unique<kinematics::LwrKinematics>(urdf_path_, tip_link_);
+  } catch (const std::exception& e) {
+    return fail(std::string("cannot load the robot model: ") + e.what());
+  }
+  return true;
+}
+
+bool CartesianImpedance::startHook() {
+  have_previous_ = false;
+  twist_.setZero();
+  joint_velocity_.setZero();
+  tool_.setIdentity();
+  saturated_cycles_ = 0;
+  return true;
+}
+
+void CartesianImpedance::cleanupHook() { kinematics_.reset(); }
+
+void CartesianImpedance::stopHook() { write_safe(); }
+
+void CartesianImpedance::errorHook() {
+  Vector7 q;
+  if (q_in_.read(q) != FlowStatus::NoData && q.allFinite()) q_ = q;
+  write_safe();
+}
+
+void CartesianImpedance::write_safe() noexcept {
+  torque_out_.write(Vector7::Zero());
+  if (have_previous_) q_out_.write(q_);
+  stiffness_out_.write(Vector7::Zero());
+  damping_out_.write(Vector7::Zero());
+}
+
+void CartesianImpedance::updateHook() {
+  Vector7 q;
+  const FlowStatus q_status = q_in_.read(q);
+  if (q_status == FlowStatus::NoData) return;  // FRI has not measured yet: nothing to command
+  if (!q.allFinite()) {
+    error("msrJntPos is not finite");
+    write_safe();
+    return;
+  }
+  q_ = q;
+  const Eigen::Isometry3d flange = kinematics_->forward(q);
+  const Jacobian jacobian = kinematics_->jacobian(q);
+
+  ImpedanceSetpoint sp;
+  const bool have_setpoint = setpoint_in_.read(sp) != FlowStatus::NoData;
+  if (have_setpoint) tool_ = sp.tool;
+  const Eigen::Isometry3d measured = flange * tool_;  // (9)
+
+  // (11) from successive measured poses, both through the current tool; a repeated sample (OldData)
+  // brings no new information, so the last velocity stands.
+  if (q_status == FlowStatus::NewData && have_previous_) {
+    twist_ = twist_in_tool(flange_previous_ * tool_, measured, period_s_);
+    joint_velocity_ = (q - q_previous_) / period_s_;
+  }
+  flange_previous_ = flange;
+  q_previous_ = q;
+  have_previous_ = true;
+
+  Vector7 tau = Vector7::Zero();
+  if (have_setpoint) {
+    const Vector6 spring = spring_in_tool(measured, sp.desired);                                 // (10)
+    const Vector6 wrench_e = impedance_wrench(spring, twist_, sp.stiffness, sp.damping, sp.force);  // (12)
+    tau = joint_torque(jacobian, flange, wrench_tool_to_flange(tool_, wrench_e));                // (13), (14)
+    tau += nullspace_damping_torque(jacobian, joint_velocity_, nullspace_damping_);
+  }
+  const bool saturated = limit_torque(tau, torque_limits_);
+  if (saturated) ++saturated_cycles_;
+
+  Jacobian krc_jacobian;
+  if (jacobian_in_.read(krc_jacobian) != FlowStatus::NoData) {
+    const double mismatch = (jacobian - krc_jacobian).cwiseAbs().maxCoeff();
+    jacobian_mismatch_out_.write(mismatch);
+    if (jacobian_tolerance_ > 0.0 && !(mismatch <= jacobian_tolerance_)) {
+      std::snprintf(why_, sizeof why_, "Jacobian differs from the KRC's by %.3g (tolerance %.3g)", mismatch,
+                    jacobian_tolerance_);
+      error(why_);
+      write_safe();
+      return;
+    }
+  }
+
+  torque_out_.write(tau);
+  q_out_.write(q);
+  stiffness_out_.write(Vector7::Zero());
+  damping_out_.write(Vector7::Zero());
+  tool_pose_out_.write(measured);
+  tool_twist_out_.write(twist_);
+  saturated_out_.write(saturated);
+  saturated_cycles_out_.write(saturated_cycles_);
+  Vector6 external;
+  // The KRC's TCP is the flange (no tool is configured in it, the tool is this controller's business):
+  // its estimate is the wrench on the robot at W; at E, with the sign of the task layer, it is minus that.
+  if (wrench_in_.read(external) != FlowStatus::NoData) tool_wrench_out_.write(-wrench_flange_to_tool(tool_, external));
+}
+
+}  // namespace safedoor::control

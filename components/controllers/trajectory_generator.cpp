@@ -1,0 +1,90 @@
+#include "controllers/trajectory_generator.hpp"
+
+#include <cstdio>
+
+#include "controllers/impedance_law.hpp"
+
+namespace safedoor::control {
+
+TrajectoryGenerator::TrajectoryGenerator(const std::string& name) : Component(name) {
+  add_property("watchdog_s", watchdog_s_, "velocity is zeroed when no command came for this long", "s")
+      .range(1e-3, 60.0);
+  add_property("period_s", period_s_, "cycle Δι of (8), the FRI cycle of the KRC", "s").range(1e-5, 1.0);
+  add_property("initial_stiffness", initial_stiffness_,
+               "K_c before the first command; zeros: the arm floats, gravity-compensated", "N/m, Nm/rad")
+      .range(0.0, 1e5);
+  add_property("initial_damping", initial_damping_, "B_c before the first command", "Ns/m, Nms/rad")
+      .range(0.0, 1e4);
+  add_property("compliant_follow_measured", compliant_follow_measured_,
+               "in zero-stiffness directions D follows the measured pose (true) or integrates freely as "
+               "(8) is written (false)");
+  add_port(command_in_);
+  add_port(flange_in_);
+  add_port(setpoint_out_);
+  add_port(watchdog_out_);
+}
+
+bool TrajectoryGenerator::startHook() {
+  have_command_ = false;
+  have_desired_ = false;
+  command_ = CartesianCommand{};
+  setpoint_ = ImpedanceSetpoint{};
+  return true;
+}
+
+void TrajectoryGenerator::updateHook() { cycle(false); }
+
+void TrajectoryGenerator::errorHook() { cycle(true); }
+
+void TrajectoryGenerator::accept(const CartesianCommand& c) noexcept {
+  // A new tool moves E, not the arm: re-base D so that the flange pose it implies stays put.
+  const Eigen::Isometry3d& old_tool = have_command_ ? command_.tool : Eigen::Isometry3d::Identity();
+  if (have_desired_ && !old_tool.isApprox(c.tool, 1e-12))
+    setpoint_.desired = orthonormalised(setpoint_.desired * old_tool.inverse(Eigen::Isometry) * c.tool);
+  command_ = c;
+  have_command_ = true;
+  command_time_s_ = time_s();
+}
+
+void TrajectoryGenerator::cycle(bool hold) noexcept {
+  Eigen::Isometry3d flange;
+  if (flange_in_.read(flange) == FlowStatus::NoData) return;  // (6) and (9) need a measured pose
+
+  CartesianCommand incoming;
+  if (!hold && command_in_.read(incoming) == FlowStatus::NewData) {
+    if (const char* why = command_problem(incoming)) {
+      std::snprintf(why_, sizeof why_, "command refused: %s", why);
+      error(why_);
+      hold = true;
+    } else {
+      accept(incoming);
+    }
+  }
+
+  const Eigen::Isometry3d tool = have_command_ ? command_.tool : Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d measured = flange * tool;  // (9)
+  if (!have_desired_) {
+    setpoint_.desired = measured;  // (6)
+    have_desired_ = true;
+  }
+
+  // (7); before the first command the initial gains and no force.
+  setpoint_.stiffness = have_command_ ? command_.stiffness : initial_stiffness_;
+  setpoint_.damping = have_command_ ? command_.damping : initial_damping_;
+  setpoint_.force = have_command_ ? command_.force : Vector6::Zero();
+  setpoint_.tool = tool;
+
+  // 1e-9 s absorbs the rounding of nanosecond clocks at exactly watchdog_s.
+  const bool tripped = have_command_ && time_s() - command_time_s_ > watchdog_s_ + 1e-9;
+  setpoint_.velocity_zeroed_by_watchdog = tripped;
+  const Vector6 velocity = (have_command_ && !tripped && !hold) ? command_.velocity : Vector6::Zero();
+
+  if (compliant_follow_measured_ || !have_command_)
+    setpoint_.desired = follow_compliant(setpoint_.desired, measured, setpoint_.stiffness);
+  setpoint_.desired = integrate_desired(setpoint_.desired, measured, velocity, period_s_);  // (8)
+
+  setpoint_out_.write(setpoint_);
+  watchdog_out_.write(tripped);
+}
+
+}  // namespace safedoor::control

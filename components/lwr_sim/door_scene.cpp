@@ -1,0 +1,310 @@
+#include "lwr_sim/door_scene.hpp"
+
+#include "kinematics/pose_ik.hpp"
+
+#include <tinyxml2.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+namespace safedoor::sim {
+namespace {
+
+// The placement, in the arm base frame. Chosen by inverse kinematics along the whole arc
+// 0..95 deg for doors 0.3..0.5 m hinged on either side (test/lwr_sim/test_door_reach.cpp keeps
+// that proof). Why not design.md's "0.75 m ahead, handle 0.35 m above the shoulder": with this
+// tool the wrist sits 0.23 m in front of the door, towards the robot, and half-way round the arc
+// it comes so close to the shoulder that the elbow (A4) is within about 5 % of its limit for any
+// redundancy resolution. A nearer, higher door keeps the shoulder-wrist distance in range.
+constexpr double kDoorAheadM = 0.58;         // outer face of the closed door, along x
+constexpr double kHingeAsideM = 0.08;        // hinge axis beside the base, on the hinge side
+constexpr double kHandleHeightM = 0.85;      // grasp point above the base (0.54 above A2)
+constexpr double kHandleStandoffM = 0.05;    // grasp point in front of the door's outer face
+constexpr double kHandleAboveEdgeM = 0.12;   // grasp point above the door's lower edge
+constexpr double kPanelBeyondHandleM = 0.04; // the panel goes on past the handle
+constexpr double kCounterGapM = 0.01;        // door's lower edge above the counter top
+constexpr double kCounterFrontM = 0.30;      // counter edge nearest to the robot, along x
+constexpr double kCabinetDepthM = 0.35;
+constexpr double kBoardM = 0.018;            // cabinet board thickness
+constexpr double kObstacleHalf[3] = {0.05, 0.05, 0.04};
+constexpr double kOpenRangeDeg = 170.0;      // hinge range when nothing blocks the door
+
+double rad(double deg) { return deg * M_PI / 180.0; }
+
+// Start seed: elbow up, the flange pointing ahead at about handle height.
+kinematics::JointVector start_seed() {
+  kinematics::JointVector q;
+  q << 0.0, 0.4, 0.0, -1.3, 0.0, 0.0, 0.0;
+  return q;
+}
+
+std::string urdf_path(const std::string& models_dir) { return models_dir + "/lwr4plus.urdf"; }
+
+void require(bool ok, const std::string& name, double value, const std::string& rule) {
+  if (!ok) {
+    std::ostringstream s;
+    s << "door scene: " << name << " = " << value << " " << rule;
+    throw std::invalid_argument(s.str());
+  }
+}
+
+// Numbers for MJCF attributes; enough digits that the weld closes to ~1e-12 m.
+struct Text {
+  std::ostringstream s;
+  Text() { s.precision(12); }
+  template <class T> Text& operator<<(const T& v) { s << v; return *this; }
+  Text& vec(const Eigen::Vector3d& v) { s << v.x() << ' ' << v.y() << ' ' << v.z(); return *this; }
+  Text& quat(const Eigen::Quaterniond& q) {
+    s << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
+    return *this;
+  }
+  std::string str() const { return s.str(); }
+};
+
+std::string box_geom(const char* name, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                     const char* rgba) {
+  Text t;
+  t << "<geom name=\"" << name << "\" type=\"box\" pos=\"";
+  t.vec((lo + hi) / 2) << "\" size=\"";
+  t.vec((hi - lo).cwiseAbs() / 2) << "\" rgba=\"" << rgba << "\"/>\n";
+  return t.str();
+}
+
+void set_joint_damping(tinyxml2::XMLElement* body, double damping) {
+  for (tinyxml2::XMLElement* e = body->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    if (std::strcmp(e->Name(), "joint") == 0) e->SetAttribute("damping", damping);
+    if (std::strcmp(e->Name(), "body") == 0) set_joint_damping(e, damping);
+  }
+}
+
+// The arm's body tree from lwr4plus.xml, mounted at base_in_world, with the scene's joint friction.
+std::string arm_body_mjcf(const std::string& models_dir, const Eigen::Isometry3d& base_in_world,
+                          double joint_damping) {
+  const std::string path = models_dir + "/lwr4plus.xml";
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+    throw std::runtime_error(path + ": cannot read the arm MJCF (" + doc.ErrorStr() + ")");
+  }
+  tinyxml2::XMLElement* world = doc.RootElement() ? doc.RootElement()->FirstChildElement("worldbody") : nullptr;
+  tinyxml2::XMLElement* base = world ? world->FirstChildElement("body") : nullptr;
+  while (base && std::strcmp(base->Attribute("name") ? base->Attribute("name") : "", "base_link") != 0) {
+    base = base->NextSiblingElement("body");
+  }
+  if (!base) throw std::runtime_error(path + ": no <worldbody><body name=\"base_link\">");
+  base->SetAttribute("pos", Text().vec(base_in_world.translation()).str().c_str());
+  base->SetAttribute("quat", Text().quat(Eigen::Quaterniond(base_in_world.linear())).str().c_str());
+  set_joint_damping(base, joint_damping);
+  tinyxml2::XMLPrinter printer;
+  base->Accept(&printer);
+  return printer.CStr();
+}
+
+}  // namespace
+
+void validate(const DoorSceneParams& p) {
+  if (p.hinge != "right" && p.hinge != "left") {
+    throw std::invalid_argument("door scene: hinge = '" + p.hinge + "' must be 'right' or 'left'");
+  }
+  // The widths for which test_door_reach proves the placement; beyond them the arm loses the arc.
+  require(p.door_width_m >= 0.3 && p.door_width_m <= 0.5, "door_width_m", p.door_width_m,
+          "must be in [0.3, 0.5] m (the placement is proven for these)");
+  require(p.door_height_m >= 0.3 && p.door_height_m <= 1.0, "door_height_m", p.door_height_m,
+          "must be in [0.3, 1.0] m");
+  require(p.door_thickness_m > 0.0 && p.door_thickness_m <= 0.04, "door_thickness_m", p.door_thickness_m,
+          "must be in (0, 0.04] m");
+  require(p.door_mass_kg > 0.0, "door_mass_kg", p.door_mass_kg, "must be positive");
+  require(p.hinge_damping >= 0.0, "hinge_damping", p.hinge_damping, "must not be negative");
+  require(p.hinge_friction >= 0.0, "hinge_friction", p.hinge_friction, "must not be negative");
+  require(p.obstacle_mass_kg >= 0.0, "obstacle_mass_kg", p.obstacle_mass_kg,
+          "must not be negative (0 = no box)");
+  require(p.obstacle_friction >= 0.0, "obstacle_friction", p.obstacle_friction, "must not be negative");
+  require(p.obstacle_at_deg >= 10.0 && p.obstacle_at_deg <= 80.0, "obstacle_at_deg", p.obstacle_at_deg,
+          "must be in [10, 80] deg");
+  require(std::isnan(p.blocked_at_deg) || (p.blocked_at_deg > 0.0 && p.blocked_at_deg <= kOpenRangeDeg),
+          "blocked_at_deg", p.blocked_at_deg, "must be in (0, 170] deg or NaN (no stop)");
+  require(p.timestep_s > 0.0 && p.timestep_s <= 0.005, "timestep_s", p.timestep_s, "must be in (0, 0.005] s");
+  require(p.arm_joint_damping >= 0.0, "arm_joint_damping", p.arm_joint_damping, "must not be negative");
+  // MuJoCo silently stiffens constraints faster than two steps; refuse instead of surprising.
+  require(p.weld_timeconst_s >= 2.0 * p.timestep_s, "weld_timeconst_s", p.weld_timeconst_s,
+          "must be at least two time steps");
+}
+
+DoorLayout door_layout(const DoorSceneParams& p) {
+  DoorLayout layout;
+  layout.side = p.hinge == "left" ? -1 : 1;
+  const double s = layout.side;
+  layout.hinge_point = Eigen::Vector3d(kDoorAheadM, -s * kHingeAsideM, kHandleHeightM - kHandleAboveEdgeM);
+  // Right hinge: the free edge swings from +y towards the robot (-x), a turn about +z; left: about -z.
+  layout.hinge_axis = Eigen::Vector3d(0.0, 0.0, s);
+  // Grasp frame E: z out of the door (the pulling direction), x down, y = z cross x.
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0.0, 0.0, -1.0);
+  R.col(2) = Eigen::Vector3d(-1.0, 0.0, 0.0);
+  R.col(1) = R.col(2).cross(R.col(0));
+  layout.handle_closed.setIdentity();
+  layout.handle_closed.linear() = R;
+  layout.handle_closed.translation() =
+      Eigen::Vector3d(kDoorAheadM - kHandleStandoffM, -s * kHingeAsideM + s * p.door_width_m, kHandleHeightM);
+  return layout;
+}
+
+Eigen::Isometry3d handle_pose(const DoorLayout& layout, double door_angle_rad) {
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = Eigen::AngleAxisd(door_angle_rad, layout.hinge_axis).toRotationMatrix();
+  turn.translation() = layout.hinge_point - turn.linear() * layout.hinge_point;
+  return turn * layout.handle_closed;
+}
+
+StartConfiguration start_configuration(const DoorSceneParams& params, const std::string& models_dir) {
+  validate(params);
+  const DoorLayout layout = door_layout(params);
+  kinematics::LwrKinematics tcp(urdf_path(models_dir), "tcp");
+  kinematics::LwrKinematics tool(urdf_path(models_dir), kToolBody);
+  StartConfiguration start;
+  start.q0 = start_seed();
+  const kinematics::IkResult ik =
+      kinematics::solve_pose_ik(tcp, layout.handle_closed, kinematics::JointVector::Zero(), start.q0);
+  if (!ik.converged) {
+    std::ostringstream s;
+    s << "door scene: the handle of a " << params.door_width_m << " m door hinged " << params.hinge
+      << " is out of the arm's reach (" << ik.position_error_m << " m, " << ik.orientation_error_rad
+      << " rad off)";
+    throw std::runtime_error(s.str());
+  }
+  start.tcp_in_base = tcp.forward(start.q0);
+  // The weld holds the handle where it is in the tool's frame at q0 (MuJoCo body semantics:
+  // pose of body2, the handle, relative to body1, the tool).
+  const Eigen::Isometry3d relpose = tool.forward(start.q0).inverse() * layout.handle_closed;
+  const Eigen::Quaterniond q(relpose.linear());
+  start.weld_relpose = {relpose.translation().x(), relpose.translation().y(), relpose.translation().z(),
+                        q.w(), q.x(), q.y(), q.z()};
+  return start;
+}
+
+std::string build_door_scene_mjcf(const DoorSceneParams& params, const std::string& models_dir) {
+  const StartConfiguration start = start_configuration(params, models_dir);
+  const DoorLayout layout = door_layout(params);
+  const double s = layout.side, w = params.door_width_m, t = params.door_thickness_m;
+  const double panel_w = w + kPanelBeyondHandleM, h = params.door_height_m;
+  const Eigen::Vector3d& hinge = layout.hinge_point;
+  const double counter_top = hinge.z() - kCounterGapM;
+  const double upper_deg = std::isnan(params.blocked_at_deg) ? kOpenRangeDeg : params.blocked_at_deg;
+
+  Text x;
+  x << "<mujoco model=\"safedoor_door_scene\">\n"
+    << "<compiler angle=\"radian\" autolimits=\"true\"/>\n"
+    << "<option timestep=\"" << params.timestep_s << "\" gravity=\"0 0 -9.81\"/>\n"
+    << "<worldbody>\n"
+    << "<light pos=\"0.3 0 2.5\" dir=\"0 0 -1\" directional=\"true\"/>\n"
+    << "<geom name=\"floor\" type=\"plane\" size=\"3 3 0.1\" rgba=\"0.8 0.8 0.8 1\"/>\n"
+    << arm_body_mjcf(models_dir, start.base_in_world, params.arm_joint_damping);
+
+  // Counter under the cabinet and in front of it (the box stands on it), cabinet carcass behind
+  // the door's panel, clear of the panel as it turns.
+  x << box_geom("counter", {kCounterFrontM, -0.9, 0.0}, {kDoorAheadM + kCabinetDepthM + 0.05, 0.9, counter_top},
+                "0.75 0.7 0.6 1");
+  const double y0 = hinge.y(), y1 = hinge.y() + s * panel_w, z0 = counter_top, z1 = hinge.z() + h;
+  const double back = kDoorAheadM + kCabinetDepthM, front = kDoorAheadM + t + 0.003;
+  const double ylo = std::min(y0, y1), yhi = std::max(y0, y1);
+  const char* wood = "0.95 0.93 0.88 1";
+  x << box_geom("cabinet_side_a", {front, ylo, z0}, {back, ylo + kBoardM, z1}, wood)
+    << box_geom("cabinet_side_b", {front, yhi - kBoardM, z0}, {back, yhi, z1}, wood)
+    << box_geom("cabinet_top", {front, ylo, z1 - kBoardM}, {back, yhi, z1}, wood)
+    << box_geom("cabinet_bottom", {front, ylo, z0}, {back, yhi, z0 + kBoardM}, wood)
+    << box_geom("cabinet_back", {back - kBoardM, ylo, z0}, {back, yhi, z1}, wood);
+
+  // The door: its frame on the hinge axis at the lower edge, world-aligned when closed; the panel
+  // lies behind the outer face (x in [0, t]) and extends along side * y.
+  const Eigen::Vector3d panel_center(t / 2, s * panel_w / 2, h / 2);
+  const double m = params.door_mass_kg;
+  x << "<body name=\"" << kDoorBody << "\" pos=\"";
+  x.vec(hinge) << "\">\n"
+    << "<joint name=\"" << kHingeJoint << "\" type=\"hinge\" axis=\"0 0 " << s << "\" range=\"0 "
+    << rad(upper_deg) << "\" damping=\"" << params.hinge_damping << "\" frictionloss=\""
+    << params.hinge_friction << "\"/>\n"
+    << "<inertial pos=\"";
+  x.vec(panel_center) << "\" mass=\"" << m << "\" diaginertia=\"" << m * (panel_w * panel_w + h * h) / 12 << ' '
+                      << m * (t * t + h * h) / 12 << ' ' << m * (t * t + panel_w * panel_w) / 12 << "\"/>\n"
+    << "<geom name=\"" << kDoorPanelGeom << "\" type=\"box\" pos=\"";
+  x.vec(panel_center) << "\" size=\"" << t / 2 << ' ' << panel_w / 2 << ' ' << h / 2
+                      << "\" friction=\"0.3 0.005 0.0001\" rgba=\"0.6 0.4 0.25 1\"/>\n";
+  // Handle: a vertical bar on two posts; its frame is the grasp frame (x down, z out of the door).
+  x << "<body name=\"" << kHandleBody << "\" pos=\"";
+  x.vec(layout.handle_closed.translation() - hinge) << "\" quat=\"";
+  x.quat(Eigen::Quaterniond(layout.handle_closed.linear())) << "\">\n"
+    << "<inertial pos=\"0 0 0\" mass=\"0.1\" diaginertia=\"1e-4 1e-4 1e-5\"/>\n"
+    << "<geom type=\"capsule\" fromto=\"-0.06 0 0 0.06 0 0\" size=\"0.012\" contype=\"0\" conaffinity=\"0\""
+    << " rgba=\"0.7 0.7 0.7 1\"/>\n"
+    << "<geom type=\"capsule\" fromto=\"-0.05 0 0 -0.05 0 " << -kHandleStandoffM
+    << "\" size=\"0.008\" contype=\"0\" conaffinity=\"0\" rgba=\"0.7 0.7 0.7 1\"/>\n"
+    << "<geom type=\"capsule\" fromto=\"0.05 0 0 0.05 0 " << -kHandleStandoffM
+    << "\" size=\"0.008\" contype=\"0\" conaffinity=\"0\" rgba=\"0.7 0.7 0.7 1\"/>\n"
+    << "</body>\n</body>\n";
+
+  // The box: on the counter, its face flush with where the door's outer face will be at
+  // obstacle_at_deg, half-way between hinge and handle (clear of the handle and the tool).
+  Eigen::Vector3d box_pos = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond box_quat = Eigen::Quaterniond::Identity();
+  const bool obstacle = params.obstacle_mass_kg > 0.0;
+  if (obstacle) {
+    const Eigen::AngleAxisd turn(rad(params.obstacle_at_deg), layout.hinge_axis);
+    const Eigen::Vector3d along = turn * Eigen::Vector3d(0.0, s, 0.0);
+    const Eigen::Vector3d out = turn * Eigen::Vector3d(-1.0, 0.0, 0.0);
+    box_pos = Eigen::Vector3d(hinge.x(), hinge.y(), counter_top + kObstacleHalf[2]) + 0.4 * w * along +
+              (kObstacleHalf[0] + 0.002) * out;
+    box_quat = Eigen::Quaterniond(turn);
+    x << "<body name=\"" << kObstacleBody << "\" pos=\"";
+    x.vec(box_pos) << "\" quat=\"";
+    x.quat(box_quat) << "\">\n<freejoint name=\"obstacle_free\"/>\n"
+                     << "<geom name=\"" << kObstacleGeom << "\" type=\"box\" size=\"" << kObstacleHalf[0] << ' '
+                     << kObstacleHalf[1] << ' ' << kObstacleHalf[2] << "\" mass=\"" << params.obstacle_mass_kg
+                     << "\" friction=\"" << params.obstacle_friction
+                     << " 0.005 0.0001\" rgba=\"0.2 0.3 0.7 1\"/>\n</body>\n";
+  }
+  x << "</worldbody>\n";
+
+  // The paper's rigid grip of the tool on the handle, closed at q0 by the explicit relpose.
+  x << "<equality>\n<weld name=\"" << kWeld << "\" body1=\"" << kToolBody << "\" body2=\"" << kHandleBody
+    << "\" relpose=\"";
+  for (double v : start.weld_relpose) x << v << ' ';
+  x << "\" solref=\"" << params.weld_timeconst_s << " 1\"/>\n</equality>\n";
+
+  // qpos in body order: the arm, the hinge, then the box's free joint.
+  x << "<keyframe>\n<key name=\"" << kStartKey << "\" qpos=\"";
+  for (int i = 0; i < kinematics::kLwrDof; ++i) x << start.q0[i] << ' ';
+  x << 0.0;
+  if (obstacle) {
+    x << ' ';
+    x.vec(box_pos) << ' ';
+    x.quat(box_quat);
+  }
+  x << "\"/>\n</keyframe>\n</mujoco>\n";
+  return x.str();
+}
+
+mjModel* load_model_from_string(const std::string& mjcf) {
+  static constexpr const char* kName = "door_scene.xml";
+  auto vfs = std::make_unique<mjVFS>();  // megabytes: not on the stack
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), kName, static_cast<int>(mjcf.size())) != 0) {
+    throw std::runtime_error("door scene: MuJoCo's virtual file system refused the MJCF text");
+  }
+  const int index = mj_findFileVFS(vfs.get(), kName);
+  std::memcpy(vfs->filedata[index], mjcf.data(), mjcf.size());
+  char error[1024] = "";
+  mjModel* model = mj_loadXML(kName, vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  if (!model) throw std::runtime_error(std::string("door scene: MuJoCo cannot compile the MJCF: ") + error);
+  return model;
+}
+
+double door_angle(const mjModel* m, const mjData* d) {
+  const int joint = mj_name2id(m, mjOBJ_JOINT, kHingeJoint);
+  if (joint < 0) return std::numeric_limits<double>::quiet_NaN();
+  return d->qpos[m->jnt_qposadr[joint]];
+}
+
+}  // namespace safedoor::sim

@@ -1,0 +1,92 @@
+// The door-opening scene of the paper's section 4, generated from parameters: the LWR4+ and a
+// kitchen cabinet whose door is rigidly gripped at its handle, an optional box in the door's way
+// and an optional rigid stop. Also the start configuration that makes the grip consistent.
+#pragma once
+
+#include "kinematics/lwr_kinematics.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <limits>
+#include <string>
+
+namespace safedoor::sim {
+
+struct DoorSceneParams {
+  std::string hinge = "right";        // "right" or "left", as seen from the robot
+  double door_width_m = 0.4;          // hinge axis to handle (the panel is 4 cm wider)
+  double door_height_m = 0.6;
+  double door_thickness_m = 0.018;
+  double door_mass_kg = 2.5;
+  double hinge_damping = 0.5;         // N m s / rad, viscous
+  double hinge_friction = 0.5;        // N m, dry friction of the hinge (MuJoCo frictionloss)
+  double obstacle_mass_kg = 3.0;      // the box on the counter; 0 = no box
+  double obstacle_friction = 0.5;     // sliding friction coefficient of the box
+  double obstacle_at_deg = 45.0;      // door angle at which the door reaches the box's face
+  double blocked_at_deg = std::numeric_limits<double>::quiet_NaN();  // rigid stop; NaN = none
+  double timestep_s = 0.0005;
+  double weld_timeconst_s = 0.005;    // stiffness of the grip (MuJoCo solref time constant)
+  // Viscous friction of the arm's joints, N m s / rad. The Cartesian controller leaves the arm's
+  // self-motion free (7 joints, 6 task directions); without any joint friction that motion drifts
+  // until a joint hits its limit, which a real LWR's joint friction prevents.
+  double arm_joint_damping = 0.5;
+};
+
+// Throws std::invalid_argument naming the first bad parameter and its value.
+void validate(const DoorSceneParams& params);
+
+// The door in the arm's base frame 0, which is also the scene's world frame (x ahead, z up).
+struct DoorLayout {
+  int side = 1;                    // +1: hinge right, the door extends to +y; -1: hinge left
+  Eigen::Vector3d hinge_point;     // on the hinge axis, at the door's lower edge
+  Eigen::Vector3d hinge_axis;      // unit; turning the door about it by a positive angle opens it
+  Eigen::Isometry3d handle_closed; // grasp frame at the handle, door closed: z out of the door
+};
+DoorLayout door_layout(const DoorSceneParams& params);
+
+// Grasp frame at the handle with the door open by door_angle_rad (the tool is welded there).
+Eigen::Isometry3d handle_pose(const DoorLayout& layout, double door_angle_rad);
+
+struct StartConfiguration {
+  Eigen::Isometry3d base_in_world = Eigen::Isometry3d::Identity();
+  kinematics::JointVector q0 = kinematics::JointVector::Zero();
+  Eigen::Isometry3d tcp_in_base = Eigen::Isometry3d::Identity();  // forward kinematics at q0
+  // MuJoCo weld relpose: the handle body's pose in the tool body's frame at q0, x y z qw qx qy qz.
+  std::array<double, 7> weld_relpose{};
+};
+
+// The arm's joints at the start: inverse kinematics of the closed door's handle (from a fixed
+// elbow-up seed, redundancy resolved towards the middle of the joint ranges), so it is the same on
+// every call. Throws std::runtime_error if the handle is out of reach.
+StartConfiguration start_configuration(const DoorSceneParams& params, const std::string& models_dir);
+
+// Complete MJCF text of the scene (the arm is read from models_dir/lwr4plus.xml). Its keyframe
+// kStartKey holds q0, the closed door and the box at rest; the emulator starts from it.
+std::string build_door_scene_mjcf(const DoorSceneParams& params, const std::string& models_dir);
+
+// Compiles MJCF text through MuJoCo's virtual file system; the caller owns the model
+// (mj_deleteModel). Throws std::runtime_error carrying MuJoCo's message.
+mjModel* load_model_from_string(const std::string& mjcf);
+
+// Names in the generated model.
+inline constexpr const char* kHingeJoint = "door_hinge";
+inline constexpr const char* kDoorBody = "door";
+inline constexpr const char* kDoorPanelGeom = "door_panel";
+inline constexpr const char* kHandleBody = "handle";
+inline constexpr const char* kToolBody = "tool";
+inline constexpr const char* kTcpSite = "tcp";
+inline constexpr const char* kWeld = "grasp";
+inline constexpr const char* kObstacleBody = "obstacle";
+inline constexpr const char* kObstacleGeom = "obstacle_box";
+inline constexpr const char* kStartKey = "start";
+inline constexpr std::array<const char*, kinematics::kLwrDof> kArmJoints = {"a1", "a2", "a3", "a4",
+                                                                           "a5", "a6", "a7"};
+
+// The hinge angle in rad, positive = opening, whichever side the hinge is on. Looks the joint up
+// by name: per-cycle code should keep m->jnt_qposadr of kHingeJoint instead.
+double door_angle(const mjModel* m, const mjData* d);
+
+}  // namespace safedoor::sim

@@ -1,0 +1,84 @@
+// Driving a controller component by hand: feed its inputs from test output ports, tap its outputs
+// with test input ports, and step it with a 1 ms periodic activity (simulated time).
+#pragma once
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "runtime/activity.hpp"
+#include "runtime/component.hpp"
+
+namespace safedoor::control::test {
+
+// Owner of the test's own ports (ports need an owner for their names).
+struct Probe : Component {
+  Probe() : Component("test") {}
+  using Component::add_port;
+};
+
+// Writes into `component`.`port`.
+template <typename T>
+struct Feed {
+  OutputPort<T> out;
+  Feed(Probe& probe, Component& component, const std::string& port) : out("to_" + port) {
+    probe.add_port(out);
+    std::string err;
+    PortBase* in = component.port(port);
+    EXPECT_TRUE(in && out.connect_to(*in, ConnPolicy::data(), err)) << port << ": " << err;
+  }
+  void write(const T& v) { out.write(v); }
+};
+
+// Reads `component`.`port`.
+template <typename T>
+struct Tap {
+  InputPort<T> in;
+  T last{};
+  Tap(Probe& probe, Component& component, const std::string& port) : in("from_" + port) {
+    probe.add_port(in);
+    std::string err;
+    PortBase* out = component.port(port);
+    EXPECT_TRUE(out && out->connect_to(in, ConnPolicy::data(), err)) << port << ": " << err;
+  }
+  // True when a sample was ever written; `last` holds the latest.
+  bool read() { return in.read(last) != FlowStatus::NoData; }
+  const T& get() {
+    EXPECT_TRUE(read());
+    return last;
+  }
+};
+
+// A component stepped every 1 ms of simulated time.
+struct Clock {
+  Activity activity;
+  int64_t now_ns = 0;
+  explicit Clock(Component& c) : activity(c, ActivitySpec::periodic(0.001)) {}
+  void step() {
+    activity.step(now_ns);
+    now_ns += 1000000;
+  }
+  double now_s() const { return static_cast<double>(now_ns) * 1e-9; }
+};
+
+inline void configure_and_start(Component& c) {
+  auto r = c.configure();
+  ASSERT_TRUE(r.ok) << r.message;
+  r = c.start();
+  ASSERT_TRUE(r.ok) << r.message;
+}
+
+// The URDF's tcp in the flange frame: 0.10 m along the flange z, turned by pi about x.
+inline Eigen::Isometry3d urdf_tool() {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translate(Eigen::Vector3d(0.0, 0.0, 0.10));
+  t.rotate(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  return t;
+}
+
+inline std::string urdf_path() { return std::string(SAFEDOOR_SOURCE_DIR) + "/models/lwr4plus.urdf"; }
+
+}  // namespace safedoor::control::test

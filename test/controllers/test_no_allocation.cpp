@@ -1,0 +1,89 @@
+// A cycle of the trajectory generator and the impedance controller, wired as in the deployment,
+// does not touch the heap: malloc is counted around the cycles.
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <cstdlib>
+
+#include "controllers/cartesian_impedance.hpp"
+#include "controllers/trajectory_generator.hpp"
+#include "harness.hpp"
+#include "kinematics/lwr_kinematics.hpp"
+
+#if !defined(__SANITIZE_ADDRESS__)
+// glibc's own allocator; operator new and Eigen both end up in malloc, so counting it is enough.
+extern "C" void* __libc_malloc(std::size_t size);
+namespace {
+bool g_counting = false;
+long g_allocations = 0;
+void* volatile g_probe = nullptr;
+}  // namespace
+extern "C" void* malloc(std::size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_malloc(size);
+}
+#endif
+
+using namespace safedoor;
+using namespace safedoor::control;
+using namespace safedoor::control::test;
+
+TEST(NoAllocation, ControllerCyclesDoNotAllocate) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer owns malloc";
+#else
+  Probe probe;
+  TrajectoryGenerator tg("TG");
+  CartesianImpedance ci("Impedance");
+  ASSERT_TRUE(ci.set_property("nullspace_damping", Value(1.0)).ok);
+  Feed<Eigen::Isometry3d> flange(probe, tg, "msrCartPos");
+  Feed<Vector7> q_in(probe, ci, "msrJntPos");
+  Feed<Jacobian> jacobian(probe, ci, "jacobian");
+  Feed<Vector6> wrench(probe, ci, "estExtTcpFT");
+  std::string err;
+  ASSERT_TRUE(tg.port("setpoint")->connect_to(*ci.port("setpoint"), ConnPolicy::data(), err)) << err;
+  Tap<Vector7> torque(probe, ci, "cmdJntTrq");
+  Clock tg_clock(tg), ci_clock(ci);
+  configure_and_start(tg);
+  configure_and_start(ci);
+  kinematics::LwrKinematics kin(urdf_path(), "flange");
+
+  CartesianCommand c;
+  c.velocity[2] = 0.04;
+  c.stiffness[2] = 4000.0;
+  c.damping[2] = 80.0;
+  c.tool = urdf_tool();
+  const HostMatrix flat = HostCodec<CartesianCommand>::to_host(c);
+  Vector7 q;
+  q << 0.2, 0.6, -0.3, -1.4, 0.4, 0.8, -0.5;
+  const Jacobian j = kin.jacobian(q);
+  const Eigen::Isometry3d w = kin.forward(q);
+
+  g_counting = true;
+  g_probe = std::malloc(64);  // proves that the counter sees allocations at all (volatile: not elided)
+  g_counting = false;
+  std::free(g_probe);
+  double sink = 0.0;
+  ASSERT_GT(g_allocations, 0);
+  g_allocations = 0;
+  for (int cycle = 0; cycle < 200; ++cycle) {
+    if (cycle % 10 == 0) {  // the host side may allocate
+      ASSERT_TRUE(tg.port("command")->host_write(flat, err)) << err;
+    }
+    g_counting = true;
+    q[0] += 1e-5;
+    flange.write(w);
+    q_in.write(q);
+    jacobian.write(j);
+    wrench.write(Vector6::Zero());
+    tg_clock.step();
+    ci_clock.step();
+    g_counting = false;
+  }
+  EXPECT_EQ(g_allocations, 0);
+  sink += torque.get()[0];
+  EXPECT_EQ(tg.state(), TaskState::Running);
+  EXPECT_EQ(ci.state(), TaskState::Running);
+  EXPECT_NE(sink, 0.0);
+#endif
+}
