@@ -105,15 +105,15 @@ class Property : public PropertyBase {
     Value v;
     std::string err;
     if constexpr (std::is_same_v<T, bool>) {
-      bool b;
+      bool b = false;
       err = detail::parse_bool(text, b);
       v = b;
     } else if constexpr (std::is_integral_v<T>) {
-      int64_t i;
+      int64_t i = 0;
       err = detail::parse_int(text, i);
       v = i;
     } else if constexpr (std::is_floating_point_v<T>) {
-      double d;
+      double d = 0.0;
       err = detail::parse_double(text, d);
       v = d;
     } else if constexpr (std::is_same_v<T, std::string>) {
