@@ -4,3 +4,17 @@ target_include_directories(safedoor_door_scene PUBLIC ${PROJECT_SOURCE_DIR}/comp
 target_link_libraries(safedoor_door_scene
   PUBLIC safedoor_kinematics mujoco::mujoco Eigen3::Eigen
   PRIVATE tinyxml2::tinyxml2)
+
+# safedoor_lwr_sim: LWRSim, the KRC + LWR4+ emulator (law (5), physics, FRI 1.0 KRC side).
+add_library(safedoor_lwr_sim STATIC
+  krc_joint_law.cpp
+  arm_physics.cpp
+  external_wrench.cpp
+  lwr_sim.cpp
+  lwr_sim_cycle.cpp
+  register.cpp)
+target_include_directories(safedoor_lwr_sim PUBLIC ${PROJECT_SOURCE_DIR}/components)
+target_link_libraries(safedoor_lwr_sim
+  PUBLIC safedoor_door_scene safedoor_fri safedoor_kinematics safedoor_runtime mujoco::mujoco)
+# Default of LWRSim.models_dir when $SAFEDOOR_SOURCE_DIR is not set.
+target_compile_definitions(safedoor_lwr_sim PRIVATE SAFEDOOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,201 @@
+#include "lwr_sim/arm_physics.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+namespace safedoor::sim {
+namespace {
+
+// MuJoCo 2.2's parser and compiler are not documented as reentrant; the deployer may configure
+// several emulators from several threads.
+std::mutex& load_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+mjModel* load_scene(const SceneConfig& c) {
+  std::lock_guard<std::mutex> lock(load_mutex());
+  if (c.scene == "door") {
+    DoorSceneParams p = c.door;
+    p.timestep_s = c.timestep_s;
+    return load_model_from_string(build_door_scene_mjcf(p, c.models_dir));
+  }
+  if (c.scene != "arm") throw std::invalid_argument("scene '" + c.scene + "' is neither 'arm' nor 'door'");
+  const std::string path = c.models_dir + "/lwr4plus.xml";
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  if (!m) throw std::runtime_error("cannot load " + path + ": " + error);
+  return m;
+}
+
+int require_id(const mjModel* m, int type, const char* name, const char* what) {
+  const int id = mj_name2id(m, type, name);
+  if (id < 0) throw std::runtime_error(std::string("the scene has no ") + what + " '" + name + "'");
+  return id;
+}
+
+bool below(const mjModel* m, int body, int ancestor) {
+  for (int b = body; b > 0; b = m->body_parentid[b])
+    if (b == ancestor) return true;
+  return false;
+}
+
+}  // namespace
+
+ArmPhysics::ArmPhysics(const SceneConfig& c) {
+  model_ = load_scene(c);
+  mjModel* m = model_;
+  data_ = mj_makeData(m);
+  if (!data_) {
+    mj_deleteModel(m);
+    throw std::runtime_error("MuJoCo could not allocate the simulation data");
+  }
+  try {
+    for (int i = 0; i < fri::kNumJoints; ++i) {
+      const int j = require_id(m, mjOBJ_JOINT, kArmJoints[i], "arm joint");
+      if (m->jnt_type[j] != mjJNT_HINGE) throw std::runtime_error(std::string(kArmJoints[i]) + " is not a hinge");
+      dof_[i] = m->jnt_dofadr[j];
+    }
+    base_body_ = require_id(m, mjOBJ_BODY, "base_link", "body");
+    flange_site_ = require_id(m, mjOBJ_SITE, "flange", "site");
+    tcp_site_ = require_id(m, mjOBJ_SITE, kTcpSite, "site");
+    flange_body_ = m->site_bodyid[flange_site_];
+    const int hinge = mj_name2id(m, mjOBJ_JOINT, kHingeJoint);
+    hinge_qpos_ = hinge >= 0 ? m->jnt_qposadr[hinge] : -1;
+    for (int b = 1; b < m->nbody; ++b) {
+      if (below(m, b, base_body_)) arm_bodies_.push_back(b);
+      // Fixed to the flange: below it with no joint of its own in between.
+      bool fixed = below(m, b, flange_body_);
+      for (int k = b; fixed && k != flange_body_; k = m->body_parentid[k]) fixed = m->body_jntnum[k] == 0;
+      if (fixed) flange_bodies_.push_back(b);
+    }
+
+    // Semi-implicit Euler: the one mj_step2 integrates with implicit dof_damping (krc_joint_law.hpp).
+    m->opt.integrator = mjINT_EULER;
+    m->opt.timestep = c.timestep_s;
+    viscous_ = c.viscous_nms;
+    for (int i = 0; i < fri::kNumJoints; ++i) {
+      m->dof_frictionloss[dof_[i]] = c.coulomb_nm[i];
+      m->dof_damping[dof_[i]] = c.viscous_nms[i];
+    }
+
+    if (c.scene == "door") {
+      mj_resetDataKeyframe(m, data_, require_id(m, mjOBJ_KEY, kStartKey, "keyframe"));
+    } else {
+      mj_resetData(m, data_);
+      for (int i = 0; i < fri::kNumJoints; ++i) data_->qpos[m->jnt_qposadr[m->dof_jntid[dof_[i]]]] = c.q0[i];
+    }
+    mj_forward(m, data_);
+  } catch (...) {
+    mj_deleteData(data_);
+    mj_deleteModel(model_);
+    throw;
+  }
+  jacp_.assign(3 * static_cast<std::size_t>(m->nv), 0.0);
+  jacr_.assign(3 * static_cast<std::size_t>(m->nv), 0.0);
+  full_m_.assign(static_cast<std::size_t>(m->nv) * m->nv, 0.0);
+  qfrc_.assign(static_cast<std::size_t>(m->nv), 0.0);
+  efc_masked_.assign(static_cast<std::size_t>(m->njmax > 0 ? m->njmax : 1), 0.0);
+  refresh_sample();
+  start_q_ = sample_.q;
+}
+
+ArmPhysics::~ArmPhysics() {
+  mj_deleteData(data_);
+  mj_deleteModel(model_);
+}
+
+JointVector ArmPhysics::arm_rows(const mjtNum* v) const noexcept {
+  JointVector out;
+  for (int i = 0; i < fri::kNumJoints; ++i) out[i] = v[dof_[i]];
+  return out;
+}
+
+void ArmPhysics::refresh_sample() noexcept {
+  const mjModel* m = model_;
+  for (int i = 0; i < fri::kNumJoints; ++i) {
+    sample_.q[i] = data_->qpos[m->jnt_qposadr[m->dof_jntid[dof_[i]]]];
+    sample_.qd[i] = data_->qvel[dof_[i]];
+    sample_.m_diag[i] = data_->qM[m->dof_Madr[dof_[i]]];
+    sample_.bias[i] = data_->qfrc_bias[dof_[i]];
+  }
+}
+
+void ArmPhysics::step(const JointLawOutput& law, bool capture) noexcept {
+  mjModel* m = model_;
+  bool damping_changed = false;
+  for (int i = 0; i < fri::kNumJoints; ++i) {
+    const int v = dof_[i];
+    data_->qfrc_applied[v] = law.explicit_torque[i];
+    const double damping = law.damping_nms[i] + viscous_[i];
+    if (m->dof_damping[v] != damping) {
+      m->dof_damping[v] = damping;
+      damping_changed = true;
+    }
+  }
+  // mj_step1 computed qfrc_passive with the previous damping; keep it consistent with the
+  // implicit term mj_step2 will use.
+  if (damping_changed) mj_passive(m, data_);
+  apply_external_wrench();
+  mj_step2(m, data_);
+  if (capture) capture_external();
+  mj_step1(m, data_);
+  refresh_sample();
+}
+
+void ArmPhysics::read(ArmReadout& out) noexcept {
+  const mjModel* m = model_;
+  const mjData* d = data_;
+  const int nv = m->nv;
+  out.q = sample_.q;
+  out.qd = sample_.qd;
+
+  const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> rb(d->xmat + 9 * base_body_);
+  const Eigen::Map<const Eigen::Vector3d> pb(d->xpos + 3 * base_body_);
+  const auto in_base = [&](const mjtNum* pos, const mjtNum* mat, Eigen::Isometry3d& pose) {
+    pose.linear() = rb.transpose() * Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(mat);
+    pose.translation() = rb.transpose() * (Eigen::Map<const Eigen::Vector3d>(pos) - pb);
+  };
+  in_base(d->site_xpos + 3 * flange_site_, d->site_xmat + 9 * flange_site_, out.flange);
+  in_base(d->site_xpos + 3 * tcp_site_, d->site_xmat + 9 * tcp_site_, out.tcp);
+
+  mj_jacSite(m, d, jacp_.data(), jacr_.data(), flange_site_);
+  for (int i = 0; i < fri::kNumJoints; ++i) {
+    const Eigen::Vector3d v(jacp_[dof_[i]], jacp_[nv + dof_[i]], jacp_[2 * nv + dof_[i]]);
+    const Eigen::Vector3d w(jacr_[dof_[i]], jacr_[nv + dof_[i]], jacr_[2 * nv + dof_[i]]);
+    out.jacobian.block<3, 1>(0, i) = rb.transpose() * v;
+    out.jacobian.block<3, 1>(3, i) = rb.transpose() * w;
+  }
+
+  mj_fullM(m, full_m_.data(), d->qM);
+  for (int r = 0; r < fri::kNumJoints; ++r)
+    for (int c = 0; c < fri::kNumJoints; ++c) out.mass(r, c) = full_m_[dof_[r] * nv + dof_[c]];
+
+  // g(q) = -sum_b m_b J_com,b^T g: the torque that holds the arm (tool load included) still.
+  out.gravity.setZero();
+  const Eigen::Map<const Eigen::Vector3d> g(m->opt.gravity);
+  for (int b : arm_bodies_) {
+    if (m->body_mass[b] <= 0.0) continue;
+    mj_jacBodyCom(m, d, jacp_.data(), nullptr, b);
+    for (int i = 0; i < fri::kNumJoints; ++i) {
+      const Eigen::Vector3d col(jacp_[dof_[i]], jacp_[nv + dof_[i]], jacp_[2 * nv + dof_[i]]);
+      out.gravity[i] -= m->body_mass[b] * col.dot(g);
+    }
+  }
+}
+
+double ArmPhysics::door_angle_rad() const noexcept {
+  return hinge_qpos_ >= 0 ? data_->qpos[hinge_qpos_] : std::numeric_limits<double>::quiet_NaN();
+}
+
+int ArmPhysics::warnings() const noexcept {
+  int n = 0;
+  for (int i = 0; i < mjNWARNING; ++i) n += data_->warning[i].number;
+  return n;
+}
+
+}  // namespace safedoor::sim

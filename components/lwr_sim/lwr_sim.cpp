@@ -1,0 +1,249 @@
+// LWRSim: interface and lifecycle. The cycle is in lwr_sim_cycle.cpp.
+#include "lwr_sim/lwr_sim.hpp"
+
+#include "runtime/activity.hpp"
+
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+#include <time.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+
+namespace safedoor::sim {
+namespace {
+
+// $SAFEDOOR_SOURCE_DIR/models, else the source tree this was built from.
+std::string default_models_dir() {
+  const char* env = std::getenv("SAFEDOOR_SOURCE_DIR");
+#ifdef SAFEDOOR_SOURCE_DIR
+  const std::string root = env && *env ? env : SAFEDOOR_SOURCE_DIR;
+#else
+  const std::string root = env && *env ? env : ".";
+#endif
+  return root + "/models";
+}
+
+JointVector joints(double a1, double a2, double a3, double a4, double a5, double a6, double a7) {
+  JointVector v;
+  v << a1, a2, a3, a4, a5, a6, a7;
+  return v;
+}
+
+double number(const Value& v, const char* what) {
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* i = std::get_if<int64_t>(&v)) return static_cast<double>(*i);
+  throw std::invalid_argument(std::string(what) + " must be a number, got a " + value_kind(v));
+}
+
+std::string one_of(const std::string& v, const char* a, const char* b) {
+  return v == a || v == b ? std::string() : "'" + v + "' is neither '" + a + "' nor '" + b + "'";
+}
+
+}  // namespace
+
+LWRSim::LWRSim(const std::string& name)
+    : Component(name),
+      models_dir_(default_models_dir()),
+      // Elbow bent, wrist bent: far from the shoulder, elbow and wrist singularities.
+      q0_(joints(0.2, 0.5, -0.2, -1.3, 0.2, 0.8, 0.0)),
+      hold_stiffness_(JointVector::Constant(1000.0)),
+      hold_damping_(JointVector::Constant(0.7)),
+      position_stiffness_(JointVector::Constant(2000.0)),
+      position_damping_(JointVector::Constant(0.7)),
+      torque_limits_(lwr_torque_limits()),
+      joint_friction_nm_(joints(0.3, 0.3, 0.2, 0.2, 0.2, 0.1, 0.1)),
+      joint_viscous_nms_(JointVector::Constant(0.05)) {
+  add_property("scene", scene_, "'arm': models_dir/lwr4plus.xml alone; 'door': the cabinet door gripped "
+               "(door_scene.hpp), started from its own start configuration")
+      .validate([](const std::string& s) { return one_of(s, "arm", "door"); });
+  add_property("models_dir", models_dir_, "folder of lwr4plus.xml and lwr4plus.urdf "
+               "(default: $SAFEDOOR_SOURCE_DIR/models)");
+  add_property("q0", q0_, "start configuration of the arm scene, A1..A7", "rad").range(-3.0, 3.0);
+  add_property("hinge", door_.hinge, "door scene: hinge side seen from the robot, 'right' or 'left'")
+      .validate([](const std::string& s) { return one_of(s, "right", "left"); });
+  add_property("door_width_m", door_.door_width_m, "door scene: hinge axis to handle", "m").range(0.2, 0.6);
+  add_property("door_mass_kg", door_.door_mass_kg, "door scene: mass of the door", "kg").range(0.1, 50.0);
+  add_property("hinge_friction_nm", door_.hinge_friction, "door scene: dry friction of the hinge", "Nm")
+      .range(0.0, 50.0);
+  add_property("hinge_damping_nms", door_.hinge_damping, "door scene: viscous damping of the hinge", "Nms/rad")
+      .range(0.0, 50.0);
+  add_property("obstacle_mass_kg", door_.obstacle_mass_kg, "door scene: box in the door's way; 0 = none", "kg")
+      .range(0.0, 100.0);
+  add_property("obstacle_at_deg", door_.obstacle_at_deg, "door scene: door angle at which it meets the box",
+               "deg").range(10.0, 80.0);
+  add_property("blocked_at_deg", blocked_at_deg_, "door scene: rigid stop at this door angle; 0 = none", "deg")
+      .range(0.0, 170.0);
+  add_property("local_host", local_host_, "address the KRC side binds (127.0.0.1 for a remote on this host)");
+  add_property("local_port", local_port_, "UDP port the KRC side binds; 0 = ephemeral (operation bound_port)")
+      .range(0, 65535);
+  add_property("remote_host", remote_host_, "where measurements go: the remote's address (dotted IPv4)");
+  add_property("remote_port", remote_port_, "where measurements go: the remote's port (FRI default 49938)")
+      .range(1, 65535);
+  add_property("fri_period_s", fri_period_s_, "FRI cycle; the activity's Period must equal it", "s")
+      .range(0.001, 0.1);
+  add_property("timestep_s", timestep_s_, "physics step, law (5) applied at each (Δκ; KRC: ~0.3 ms)", "s")
+      .range(1e-5, 0.0005);
+  add_property("control_mode", control_mode_, "KRC control scheme: 'joint_impedance' (JNT_IMP) or "
+               "'position' (POSITION: jntPos tracked with position_stiffness)")
+      .validate([](const std::string& s) { return one_of(s, "joint_impedance", "position"); });
+  add_property("hold_stiffness", hold_stiffness_, "the KRC's own stiffness in monitor mode and after a "
+               "fall-back from command mode", "Nm/rad").range(0.0, 5000.0);
+  add_property("hold_damping", hold_damping_, "normalized damping with hold_stiffness (0.7 ~ critical)")
+      .range(0.0, 1.0);
+  add_property("position_stiffness", position_stiffness_, "joint stiffness of the POSITION scheme", "Nm/rad")
+      .range(0.0, 5000.0);
+  add_property("position_damping", position_damping_, "normalized damping of the POSITION scheme").range(0.0, 1.0);
+  add_property("torque_limits", torque_limits_, "|τ| of the drives, A1..A7 (LWR4+: 176 176 100 100 100 38 38)",
+               "Nm").range(0.0, 1000.0);
+  add_property("joint_friction_nm", joint_friction_nm_, "dry friction left at each joint by the torque "
+               "control (MuJoCo frictionloss)", "Nm").range(0.0, 20.0);
+  add_property("joint_viscous_nms", joint_viscous_nms_, "viscous friction of each joint (MuJoCo damping)",
+               "Nms/rad").range(0.0, 20.0);
+  add_property("max_omega_h", max_omega_h_, "stiffness cap for the explicit spring: sqrt(K_i/M_ii) * timestep "
+               "at most this (krc_joint_law.hpp)").range(0.1, 1.9);
+  add_property("command_timeout_cycles", command_timeout_cycles_, "cycles without a fresh command in command "
+               "mode before the KRC falls back to monitor mode").range(1, 1000);
+  add_property("ft_noise_std_n", ft_noise_std_n_, "Gaussian noise on estExtTcpFT forces", "N").range(0.0, 100.0);
+  add_property("ft_noise_std_nm", ft_noise_std_nm_, "Gaussian noise on estExtTcpFT torques", "Nm")
+      .range(0.0, 100.0);
+  add_property("seed", seed_, "seed of the estExtTcpFT noise (reseeded at configure)");
+
+  add_port(truth_jnt_pos_);
+  add_port(truth_jnt_vel_);
+  add_port(truth_flange_pose_);
+  add_port(truth_tcp_pose_);
+  add_port(truth_tool_wrench_);
+  add_port(truth_door_angle_);
+  add_port(truth_fri_state_);
+  add_port(sim_status_);
+
+  add_operation(
+      "apply_external_wrench",
+      [this](const std::vector<Value>& a) {
+        if (!physics_) throw std::runtime_error("apply_external_wrench: configure LWRSim first");
+        static const char* names[6] = {"fx", "fy", "fz", "tx", "ty", "tz"};
+        Vector6 w;
+        for (int i = 0; i < 6; ++i) w[i] = number(a[static_cast<std::size_t>(i)], names[i]);
+        if (!w.allFinite()) throw std::invalid_argument("apply_external_wrench: values must be finite");
+        physics_->set_external_wrench(w);
+        return Value(true);
+      },
+      "a wrench on the flange body at the flange origin, world (= base) frame, held until changed",
+      {{"fx", "N"}, {"fy", "N"}, {"fz", "N"}, {"tx", "Nm"}, {"ty", "Nm"}, {"tz", "Nm"}});
+  add_operation(
+      "clear_external_wrench",
+      [this](const std::vector<Value>&) {
+        if (physics_) physics_->set_external_wrench(Vector6::Zero());
+        return Value(true);
+      },
+      "remove the wrench of apply_external_wrench");
+  add_operation(
+      "bound_port", [this](const std::vector<Value>&) { return Value(static_cast<int64_t>(socket_.local_port())); },
+      "the UDP port the KRC side actually bound (0 before configure)");
+}
+
+LWRSim::~LWRSim() = default;
+
+bool LWRSim::real_time() const noexcept { return activity() && activity()->threaded(); }
+
+bool LWRSim::configureHook() {
+  if (const Activity* a = activity()) {
+    if (a->kind() != ActivityKind::Periodic)
+      return fail("LWRSim is the FRI clock: it needs a PeriodicActivity, not a " + std::string(to_string(a->kind())));
+    if (std::abs(a->spec().period_s - fri_period_s_) > 1e-9)
+      return fail("the activity's Period " + std::to_string(a->spec().period_s) + " s differs from fri_period_s " +
+                  std::to_string(fri_period_s_) + " s");
+  }
+  const double n = fri_period_s_ / timestep_s_;
+  substeps_ = static_cast<int>(std::lround(n));
+  if (substeps_ < 1 || std::abs(substeps_ * timestep_s_ - fri_period_s_) > 1e-9)
+    return fail("fri_period_s " + std::to_string(fri_period_s_) + " s is not a whole number of timestep_s " +
+                std::to_string(timestep_s_) + " s");
+  scheme_ = control_mode_ == "position" ? fri::ControlScheme::Position : fri::ControlScheme::JntImp;
+  return configure_physics() && configure_link();
+}
+
+bool LWRSim::configure_physics() {
+  physics_.reset();
+  SceneConfig c;
+  c.scene = scene_;
+  c.models_dir = models_dir_;
+  c.door = door_;
+  c.door.blocked_at_deg = blocked_at_deg_ > 0.0 ? blocked_at_deg_ : std::numeric_limits<double>::quiet_NaN();
+  c.q0 = q0_;
+  c.timestep_s = timestep_s_;
+  c.coulomb_nm = joint_friction_nm_;
+  c.viscous_nms = joint_viscous_nms_;
+  try {
+    kinematics_ = std::make_unique<kinematics::LwrKinematics>(models_dir_ + "/lwr4plus.urdf", "flange");
+    const kinematics::JointLimits& l = kinematics_->limits();
+    for (int i = 0; i < fri::kNumJoints && scene_ == "arm"; ++i)
+      if (q0_[i] < l.lower_rad[i] || q0_[i] > l.upper_rad[i])
+        throw std::invalid_argument("q0: " + l.names[i] + " = " + std::to_string(q0_[i]) + " rad is outside [" +
+                                    std::to_string(l.lower_rad[i]) + ", " + std::to_string(l.upper_rad[i]) + "]");
+    physics_ = std::make_unique<ArmPhysics>(c);
+  } catch (const std::exception& e) {
+    kinematics_.reset();
+    physics_.reset();
+    return fail(e.what());
+  }
+  law_limits_.torque_nm = torque_limits_;
+  law_limits_.max_omega_h = max_omega_h_;
+  law_limits_.timestep_s = timestep_s_;
+  law_ = JointLawOutput{};
+  physics_->read(readout_);
+  warnings_at_start_ = physics_->warnings();
+  rng_.seed(static_cast<std::mt19937::result_type>(seed_));
+  noise_.reset();
+  return true;
+}
+
+bool LWRSim::configure_link() {
+  socket_.close();
+  try {
+    socket_.bind(local_host_, local_port_);
+    remote_ = fri::UdpAddress::resolve(remote_host_, remote_port_);
+  } catch (const std::exception& e) {
+    socket_.close();
+    physics_.reset();
+    return fail(e.what());
+  }
+  // The first SIOCGSTAMPNS switches the kernel's receive timestamps on (receive_time_s()).
+  timespec ts{};
+  (void)::ioctl(socket_.fd(), SIOCGSTAMPNS, &ts);
+
+  fri::LinkQualityMonitor::Config q;
+  q.sample_time_s = fri_period_s_;
+  quality_ = fri::LinkQualityMonitor(q);
+  fri::KrcFriStateMachine::Config s;
+  s.command_timeout_cycles = command_timeout_cycles_;
+  fri_state_ = fri::KrcFriStateMachine(s);
+  status_ = SimStatus{};
+  status_.control = scheme_;
+  send_seq_ = 0;
+  last_refl_ = 0;
+  return true;
+}
+
+bool LWRSim::startHook() {
+  // What queued while stopped answers measurements long gone; a new FRI session starts clean.
+  while (socket_.receive(rx_bytes_, rx_from_) >= 0) {
+  }
+  quality_.reset();
+  fri_state_.reset();
+  have_command_ = false;
+  hold_here();
+  return true;
+}
+
+void LWRSim::cleanupHook() {
+  socket_.close();
+  physics_.reset();
+  kinematics_.reset();
+}
+
+}  // namespace safedoor::sim

@@ -1,0 +1,228 @@
+// LWRSim: one FRI cycle (lwr_sim.hpp, steps 1-4). Nothing here allocates or throws.
+#include "lwr_sim/lwr_sim.hpp"
+
+#include "runtime/activity.hpp"
+
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+
+namespace safedoor::sim {
+namespace {
+
+using fri::FriState;
+using fri::KrcTransition;
+
+// The KRC's ranges for the joint impedance parameters (Nm/rad; normalized damping).
+constexpr double kMaxJointStiffness = 5000.0;
+constexpr double kMaxJointDamping = 1.0;
+constexpr std::uint16_t kAllDrivesPowered = 0x7f;
+constexpr double kDriveTemperature = 30.0;  // as reported, °C
+
+double clock_s(clockid_t id) noexcept {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+fri::Frame to_frame(const Eigen::Isometry3d& p) noexcept {
+  fri::Frame f;
+  f.leftCols<3>() = p.linear();
+  f.col(3) = p.translation();
+  return f;
+}
+
+}  // namespace
+
+void LWRSim::updateHook() {
+  const bool fresh = drain();
+  on_transition(fri_state_.update(quality_.quality(), fresh));
+  status_.commanding = fri_state_.state() == FriState::Command;
+  if (status_.commanding && have_command_) apply_command();
+  have_command_ = false;
+
+  run_physics();
+  const int warnings = physics_->warnings() - warnings_at_start_;
+  if (warnings > static_cast<int>(status_.physics_warnings)) {
+    status_.physics_warnings = static_cast<std::uint64_t>(warnings);
+    std::snprintf(why_, sizeof why_, "MuJoCo reports an unstable or overfull simulation at t = %.4f s "
+                  "(%d warnings); the KRC stops", physics_->time_s(), warnings);
+    publish();
+    error(why_);
+    return;
+  }
+  send_measurement();
+  publish();
+}
+
+double LWRSim::receive_time_s() const noexcept {
+  timespec ts{};
+  if (::ioctl(socket_.fd(), SIOCGSTAMPNS, &ts) == 0) {
+    // Kernel stamps are CLOCK_REALTIME; move them to the monotonic clock the cycle runs on.
+    const double stamp = static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    const double real = clock_s(CLOCK_REALTIME), mono = clock_s(CLOCK_MONOTONIC);
+    return std::min(mono, stamp - (real - mono));
+  }
+  return clock_s(CLOCK_MONOTONIC);
+}
+
+bool LWRSim::drain() noexcept {
+  bool fresh = false;
+  for (int i = 0; i < kMaxDatagramsPerCycle; ++i) {
+    const ssize_t n = socket_.receive(rx_bytes_, rx_from_);
+    if (n < 0) break;
+    ++status_.received;
+    const fri::DecodeStatus d = fri::decode_command(rx_bytes_.data(), static_cast<std::size_t>(n), rx_cmd_);
+    if (d != fri::DecodeStatus::Ok) {
+      ++status_.rejected;
+      if (d == fri::DecodeStatus::WrongDatagramId) ++status_.rejected_id;
+      else if (d == fri::DecodeStatus::NonFiniteValue) ++status_.rejected_nonfinite;
+      else ++status_.rejected_size;
+      continue;
+    }
+    // The KRC takes commands from the remote it serves only (any address when told 0.0.0.0).
+    if (rx_from_.sa.sin_port != remote_.sa.sin_port ||
+        (remote_.sa.sin_addr.s_addr != INADDR_ANY && rx_from_.sa.sin_addr.s_addr != remote_.sa.sin_addr.s_addr)) {
+      ++status_.foreign;
+      continue;
+    }
+    const double t_rx = real_time() ? receive_time_s() : last_sent_s_;
+    const fri::AnswerClass a = quality_.on_command_received(rx_cmd_.refl_seq_count, t_rx);
+    if (a == fri::AnswerClass::OnTime) {
+      fresh = true;
+    } else if (a == fri::AnswerClass::Late) {
+      ++status_.late;
+    } else {
+      ++status_.ignored;
+      continue;
+    }
+    fri_state_.on_command(rx_cmd_);
+    cmd_ = rx_cmd_;
+    have_command_ = true;
+    last_refl_ = rx_cmd_.send_seq_count;
+  }
+  return fresh;
+}
+
+void LWRSim::on_transition(KrcTransition t) noexcept {
+  switch (t) {
+    case KrcTransition::None: return;
+    case KrcTransition::EnteredCommand: ++status_.entered_command; return;  // cmdJntPos stays: the KRL position
+    case KrcTransition::StartRefused: ++status_.start_refused; return;
+    case KrcTransition::MonitorRequested: ++status_.monitor_requested; break;
+    case KrcTransition::FellBackQuality: ++status_.fell_back_quality; break;
+    case KrcTransition::FellBackTimeout: ++status_.fell_back_timeout; break;
+  }
+  hold_here();
+}
+
+void LWRSim::hold_here() noexcept {
+  // Spring length zero at the measured position and no added torque: the arm is caught, not thrown.
+  krl_position_ = physics_->sample().q;
+  target_.q = krl_position_;
+  target_.stiffness = hold_stiffness_;
+  target_.damping = hold_damping_;
+  target_.torque.setZero();
+}
+
+void LWRSim::apply_command() noexcept {
+  const std::uint32_t f = cmd_.cmd_flags;
+  if (f & fri::kFlagJntPos) target_.q = cmd_.jnt_pos;
+  if (scheme_ == fri::ControlScheme::Position) {
+    target_.stiffness = position_stiffness_;
+    target_.damping = position_damping_;
+    target_.torque.setZero();
+    return;
+  }
+  if (f & fri::kFlagJntTrq) target_.torque = cmd_.add_jnt_trq;
+  bool clamped = false;
+  if (f & fri::kFlagJntStiff) {
+    target_.stiffness = cmd_.jnt_stiffness.cwiseMax(0.0).cwiseMin(kMaxJointStiffness);
+    clamped = clamped || target_.stiffness != cmd_.jnt_stiffness;
+  }
+  if (f & fri::kFlagJntDamp) {
+    target_.damping = cmd_.jnt_damping.cwiseMax(0.0).cwiseMin(kMaxJointDamping);
+    clamped = clamped || target_.damping != cmd_.jnt_damping;
+  }
+  if (clamped) ++status_.clamped_commands;
+}
+
+void LWRSim::run_physics() noexcept {
+  for (int s = 0; s < substeps_; ++s) {
+    law_ = krc_joint_law(physics_->sample(), target_, law_limits_);  // (5)
+    if (law_.saturated) ++status_.torque_saturations;
+    if (law_.stiffness_capped) ++status_.stiffness_capped;
+    physics_->step(law_, s == substeps_ - 1);
+  }
+  physics_->read(readout_);
+}
+
+void LWRSim::send_measurement() noexcept {
+  fri::FriMeasurement& m = msr_;
+  m.send_seq_count = ++send_seq_;  // incremented before every send (wire header)
+  m.refl_seq_count = last_refl_;
+  m.krl = fri_state_.krl_out();
+
+  m.intf.timestamp = time_s();
+  m.intf.state = fri_state_.state();
+  m.intf.desired_msr_sample_time = fri_period_s_;
+  m.intf.desired_cmd_sample_time = fri_period_s_;
+  quality_.write_to(m.intf);
+
+  m.robot.power = kAllDrivesPowered;
+  m.robot.control = scheme_;
+  m.robot.temperature.setConstant(kDriveTemperature);
+
+  m.msr_jnt_pos = readout_.q;
+  m.msr_cart_pos = to_frame(readout_.flange);
+  m.cmd_jnt_pos = krl_position_;
+  m.cmd_jnt_pos_fri_offset = status_.commanding ? JointVector(target_.q - krl_position_) : JointVector::Zero();
+  // The KRC's own model of the commanded poses (the URDF, as a KRC has its kinematic model).
+  const Eigen::Isometry3d krl_pose = kinematics_->forward(krl_position_);
+  m.cmd_cart_pos = to_frame(krl_pose);
+  m.cmd_cart_pos_fri_offset =
+      to_frame(krl_pose.inverse() * kinematics_->forward(krl_position_ + m.cmd_jnt_pos_fri_offset));
+  m.msr_jnt_trq = law_.torque;
+  const ExternalForces& ext = physics_->external();
+  m.est_ext_jnt_trq = ext.joint_torque;
+  m.est_ext_tcp_ft = ext.flange_wrench;
+  if (ft_noise_std_n_ > 0.0 || ft_noise_std_nm_ > 0.0)
+    for (int i = 0; i < 6; ++i) m.est_ext_tcp_ft[i] += (i < 3 ? ft_noise_std_n_ : ft_noise_std_nm_) * noise_(rng_);
+  m.jacobian = readout_.jacobian;
+  m.mass_matrix = readout_.mass;
+  m.gravity = readout_.gravity;
+
+  fri::encode_measurement(m, tx_bytes_);
+  const double t_sent = real_time() ? clock_s(CLOCK_MONOTONIC) : time_s();
+  if (socket_.send_to(remote_, tx_bytes_)) ++status_.sent;
+  else ++status_.send_failures;
+  // A measurement the socket refused is still a cycle the remote could not answer.
+  quality_.on_measurement_sent(m.send_seq_count, t_sent);
+  last_sent_s_ = t_sent;
+}
+
+void LWRSim::publish() noexcept {
+  status_.time_s = physics_->time_s();
+  status_.state = fri_state_.state();
+  const fri::LinkStats s = quality_.stats();
+  status_.quality = s.quality;
+  status_.answer_rate = s.answer_rate;
+  status_.latency_s = s.latency;
+  status_.jitter_s = s.jitter;
+  status_.miss_rate = s.miss_rate;
+  status_.miss_counter = s.miss_counter;
+
+  truth_jnt_pos_.write(readout_.q);
+  truth_jnt_vel_.write(readout_.qd);
+  truth_flange_pose_.write(readout_.flange);
+  truth_tcp_pose_.write(readout_.tcp);
+  truth_tool_wrench_.write(physics_->external().tool_wrench);
+  truth_door_angle_.write(physics_->door_angle_rad());
+  truth_fri_state_.write(static_cast<int>(status_.state));
+  sim_status_.write(status_);
+}
+
+}  // namespace safedoor::sim

@@ -1,0 +1,121 @@
+// The emulator's status sample (port `simStatus`): the KRC's view of the FRI link and what the
+// emulator counted since configure. Plain data, written every cycle without allocating.
+//
+// On the host (Python) it is a flat vector of doubles, in the order of SAFEDOOR_SIM_STATUS_FIELDS;
+// kSimStatusFieldNames gives the names in the same order:
+//    0 time_s              simulated physics time (s)
+//    1 state               FriState: 0 OFF, 1 MON, 2 CMD
+//    2 quality             FriQuality the KRC computed: 0 UNACCEPTABLE, 1 BAD, 2 OK, 3 PERFECT
+//    3 control             ControlScheme reported: 1 POSITION, 3 JNT_IMP
+//    4 commanding          1 when this cycle's physics ran on the remote's command values
+//    5 answer_rate  6 latency_s  7 jitter_s  8 miss_rate  9 miss_counter   (LinkQualityMonitor)
+//   10 sent                measurement datagrams sent
+//   11 send_failures       measurement datagrams the socket refused
+//   12 received            datagrams read from the socket, valid or not
+//   13 rejected            refused by the decoder: total of the next three; never reach the arm
+//   14 rejected_size       wrong length or packetSize field
+//   15 rejected_id         wrong datagramId
+//   16 rejected_nonfinite  a NaN or infinite float
+//   17 foreign             valid commands from another address than remote_host:remote_port
+//   18 ignored             valid commands reflecting no measurement in flight or already answered
+//   19 late                valid commands answering a measurement after its cycle closed
+//   20 entered_command     FRISTART accepted           21 start_refused      FRISTART refused
+//   22 monitor_requested   FRISTOP on request          23 fell_back_quality  quality UNACCEPTABLE
+//   24 fell_back_timeout   commands stopped arriving
+//   25 torque_saturations  physics substeps in which a joint torque hit the LWR4+ limit
+//   26 stiffness_capped    physics substeps in which a stiffness was capped for stability
+//   27 clamped_commands    commands whose stiffness or damping lay outside the KRC's range
+//   28 physics_warnings    MuJoCo warnings (instability, full constraint buffers)
+#pragma once
+
+#include "fri/fri_types.hpp"
+#include "runtime/host_value.hpp"
+#include "runtime/type_name.hpp"
+
+#include <cstdint>
+#include <string>
+#include <type_traits>
+
+namespace safedoor::sim {
+
+#define SAFEDOOR_SIM_STATUS_FIELDS(X)                                                            \
+  X(time_s) X(state) X(quality) X(control) X(commanding)                                         \
+  X(answer_rate) X(latency_s) X(jitter_s) X(miss_rate) X(miss_counter)                           \
+  X(sent) X(send_failures) X(received) X(rejected) X(rejected_size) X(rejected_id)               \
+  X(rejected_nonfinite) X(foreign) X(ignored) X(late)                                            \
+  X(entered_command) X(start_refused) X(monitor_requested) X(fell_back_quality)                  \
+  X(fell_back_timeout) X(torque_saturations) X(stiffness_capped) X(clamped_commands)             \
+  X(physics_warnings)
+
+struct SimStatus {
+  double time_s = 0.0;
+  fri::FriState state = fri::FriState::Monitor;
+  fri::FriQuality quality = fri::FriQuality::Unacceptable;
+  fri::ControlScheme control = fri::ControlScheme::JntImp;
+  bool commanding = false;
+  double answer_rate = 0.0;
+  double latency_s = 0.0;
+  double jitter_s = 0.0;
+  double miss_rate = 0.0;
+  std::uint32_t miss_counter = 0;
+  std::uint64_t sent = 0, send_failures = 0, received = 0, rejected = 0, rejected_size = 0;
+  std::uint64_t rejected_id = 0, rejected_nonfinite = 0, foreign = 0, ignored = 0, late = 0;
+  std::uint64_t entered_command = 0, start_refused = 0, monitor_requested = 0;
+  std::uint64_t fell_back_quality = 0, fell_back_timeout = 0;
+  std::uint64_t torque_saturations = 0, stiffness_capped = 0, clamped_commands = 0;
+  std::uint64_t physics_warnings = 0;
+};
+
+#define SAFEDOOR_SIM_STATUS_NAME(f) #f,
+inline constexpr const char* kSimStatusFieldNames[] = {SAFEDOOR_SIM_STATUS_FIELDS(SAFEDOOR_SIM_STATUS_NAME)};
+#undef SAFEDOOR_SIM_STATUS_NAME
+inline constexpr int kSimStatusFieldCount =
+    static_cast<int>(sizeof kSimStatusFieldNames / sizeof kSimStatusFieldNames[0]);
+
+namespace detail {
+template <typename T>
+double to_double(T v) {
+  if constexpr (std::is_enum_v<T>) return static_cast<double>(static_cast<std::underlying_type_t<T>>(v));
+  else return static_cast<double>(v);
+}
+template <typename T>
+void from_double(double d, T& v) {
+  if constexpr (std::is_enum_v<T>) v = static_cast<T>(static_cast<std::underlying_type_t<T>>(d));
+  else v = static_cast<T>(d);
+}
+}  // namespace detail
+
+}  // namespace safedoor::sim
+
+namespace safedoor {
+
+template <>
+struct HostCodec<sim::SimStatus> {
+  static constexpr bool supported = true;
+  static HostMatrix to_host(const sim::SimStatus& s) {
+    HostMatrix m(sim::kSimStatusFieldCount, 1);
+    int i = 0;
+#define SAFEDOOR_SIM_STATUS_TO(f) m(i++, 0) = sim::detail::to_double(s.f);
+    SAFEDOOR_SIM_STATUS_FIELDS(SAFEDOOR_SIM_STATUS_TO)
+#undef SAFEDOOR_SIM_STATUS_TO
+    return m;
+  }
+  static bool from_host(const HostMatrix& m, sim::SimStatus& s, std::string& err) {
+    if (m.size() != sim::kSimStatusFieldCount) {
+      err = "expected " + std::to_string(sim::kSimStatusFieldCount) + " values (SimStatus)";
+      return false;
+    }
+    int i = 0;
+#define SAFEDOOR_SIM_STATUS_FROM(f) sim::detail::from_double(m(i++), s.f);
+    SAFEDOOR_SIM_STATUS_FIELDS(SAFEDOOR_SIM_STATUS_FROM)
+#undef SAFEDOOR_SIM_STATUS_FROM
+    return true;
+  }
+};
+
+template <>
+struct TypeName<sim::SimStatus> {
+  static std::string get() { return "SimStatus"; }
+};
+
+}  // namespace safedoor

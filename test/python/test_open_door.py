@@ -1,0 +1,116 @@
+"""The paper's experiments as tests (lockstep, deterministic), and the command-line contract of open_door.py."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from safedoor.door_task import DoorScene, RunOptions, run_door_opening
+from safedoor.strategy import StrategyParams
+
+SCRIPT = ROOT / "scripts" / "open_door.py"
+
+
+@pytest.fixture(scope="module")
+def paper_run():
+    return run_door_opening(RunOptions())
+
+
+def test_paper_experiment_stops_by_angle_near_ninety_degrees(paper_run):
+    s = paper_run.summary
+    assert s["stop_reason"] == "angle", s
+    assert 88.0 <= s["door_angle_deg"] <= 95.0
+    assert s["peak_force_z_n"] < 20.0          # F_z at the task rate stays below F_l
+    assert s["peak_force_z_1ms_n"] < 25.0
+    assert s["fri"]["min_quality"] in ("OK", "PERFECT")
+    assert s["fri"]["rejected_packets"] == 0
+
+
+def test_paper_experiment_meets_the_box(paper_run):
+    ev = paper_run.events
+    assert ev["a"] is not None and ev["b"] is not None and ev["c"] is not None
+    assert ev["a"] < ev["b"] < ev["c"]
+    log = paper_run.log
+    # the box raises F_z above the braking threshold while the door still moves
+    assert log[:, 4].max() > 10.0
+
+
+def test_overshoot_is_reported_and_the_ramp_limits_it(paper_run):
+    v_max = 0.04
+    peak = paper_run.summary["max_speed_z_mps"]
+    assert peak > v_max * 1.1  # underdamped impedance: the paper's law overshoots at the start
+    ramped = run_door_opening(RunOptions(params=StrategyParams(ramp_s=1.0)))
+    assert ramped.summary["stop_reason"] == "angle"
+    assert ramped.summary["max_speed_z_mps"] <= v_max * 1.10
+
+
+def test_no_obstacle_opens_with_low_force():
+    r = run_door_opening(RunOptions(scene=DoorScene(obstacle_mass_kg=0.0)))
+    assert r.summary["stop_reason"] == "angle"
+    assert r.summary["peak_force_z_n"] < 10.0
+
+
+@pytest.mark.parametrize("scene", [{"hinge": "left"}, {"door_width_m": 0.3}, {"door_width_m": 0.5, "hinge": "left"}])
+def test_the_same_strategy_opens_other_doors(scene):
+    r = run_door_opening(RunOptions(scene=DoorScene(obstacle_mass_kg=0.0, **scene)))
+    assert r.summary["stop_reason"] == "angle", r.summary
+    assert r.summary["door_angle_deg"] >= 88.0
+
+
+def test_blocked_door_holds_near_f_limit_and_ends_truthfully():
+    r = run_door_opening(RunOptions(scene=DoorScene(blocked_at_deg=30.0, obstacle_mass_kg=0.0), max_time_s=40.0))
+    s = r.summary
+    assert s["stop_reason"] == "force", s
+    assert abs(s["door_angle_deg"] - 30.0) < 2.0
+    assert 15.0 < s["peak_force_z_n"] <= 21.0
+    assert s["duration_s"] < 40.0
+
+
+def test_stalled_task_script_is_stopped_by_the_watchdog():
+    r = run_door_opening(RunOptions(scene=DoorScene(obstacle_mass_kg=0.0), stall_task_after_s=3.0, max_time_s=6.0))
+    log = r.log
+    late = log[log[:, 0] > 3.5]
+    assert np.abs(late[:, 7]).max() < 0.005  # the tool stops once the watchdog zeroes the velocity
+    angle_at_4 = late[late[:, 0] > 4.0][0, 1]
+    assert abs(late[-1, 1] - angle_at_4) < 0.5
+
+
+def test_same_seed_same_log():
+    a = run_door_opening(RunOptions(scene=DoorScene(obstacle_mass_kg=0.0), max_time_s=3.0))
+    b = run_door_opening(RunOptions(scene=DoorScene(obstacle_mass_kg=0.0), max_time_s=3.0))
+    np.testing.assert_array_equal(a.log, b.log)
+
+
+def test_command_line_writes_its_files(tmp_path):
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, str(SCRIPT), "--obstacle-mass", "0", "--max-time", "4", "--out", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    for key in ("stop_reason", "door_angle_deg", "max_door_angle_deg", "peak_force_z_n", "peak_force_z_1ms_n",
+                "max_speed_z_mps", "mean_speed_z_mps", "duration_s", "wall_s", "params", "fri"):
+        assert key in s
+    assert s["stop_reason"] == "timeout"
+    assert s["params"]["obstacle_mass"] == 0.0
+    assert set(s["fri"]) == {"min_quality", "missed_packets", "rejected_packets"}
+    header = (out / "log.csv").read_text().splitlines()[0]
+    assert header.startswith("t_s,door_angle_deg,force_x_n")
+    assert (out / "forces_velocities.png").stat().st_size > 10000
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--f-limit", "5"], "--f-limit 5: must be above --f-brake (10)"),
+    (["--v-max", "0"], "--v-max 0: must be > 0"),
+    (["--hinge", "up"], "argument --hinge: invalid choice"),
+    (["--door-width", "2"], "--door-width 2: must be within [0.3, 0.5] m"),
+    (["--period", "x"], "argument --period: invalid float value"),
+    (["--stiffness", "nan"], "--stiffness nan: must be a finite number"),
+    (["--bogus"], "unrecognized arguments: --bogus"),
+])
+def test_bad_options_exit_2_with_one_line(args, message):
+    r = subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2
+    assert r.stderr.count("\n") == 1 and message in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr
