@@ -56,8 +56,10 @@ test-sanitize: setup
 	cmake --build $(BUILD)-asan -j$(JOBS)
 	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure
 
+# The paper's experiment (section 4) with the default options: a 0.4 m door, a 3 kg box in its way.
 demo: build
-	$(VENV)/bin/safedoor-deploy deployment/sample_counter.xml --lockstep --duration 2
+	$(VPY) scripts/open_door.py --out out/demo
+	@echo "demo: see out/demo/forces_velocities.png, out/demo/summary.json and out/demo/log.csv"
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan
