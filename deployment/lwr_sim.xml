@@ -24,6 +24,9 @@
       <simple name="local_port" type="long"><value>0</value></simple>
       <simple name="remote_host" type="string"><value>127.0.0.1</value></simple>
       <simple name="remote_port" type="long"><value>49938</value></simple>
+      <!-- Commands missing for 20 ms end command mode (the link quality decides before that when answers
+           keep going missing); 5 ms proved too tight for a shared 2-core machine. -->
+      <simple name="command_timeout_cycles" type="long"><value>20</value></simple>
     </struct>
   </struct>
 </properties>

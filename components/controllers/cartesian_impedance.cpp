@@ -1,5 +1,7 @@
 #include "controllers/cartesian_impedance.hpp"
 
+#include <algorithm>
+
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -108,9 +110,13 @@ void CartesianImpedance::updateHook() {
   // (11) from successive measured poses, both through the current tool; a repeated sample (OldData)
   // brings no new information, so the last velocity stands.
   if (q_status == FlowStatus::NewData && have_previous_) {
-    twist_ = twist_in_tool(flange_previous_ * tool_, measured, period_s_);
-    joint_velocity_ = (q - q_previous_) / period_s_;
+    // (11) over the time that really passed: a measurement that arrives late, or after one was lost,
+    // spans more than one Δι. Clamped so that clock jitter cannot make a tiny or huge divisor.
+    const double dt = std::clamp(time_s() - previous_time_s_, 0.5 * period_s_, 20.0 * period_s_);
+    twist_ = twist_in_tool(flange_previous_ * tool_, measured, dt);
+    joint_velocity_ = (q - q_previous_) / dt;
   }
+  if (q_status == FlowStatus::NewData) previous_time_s_ = time_s();
   flange_previous_ = flange;
   q_previous_ = q;
   have_previous_ = true;

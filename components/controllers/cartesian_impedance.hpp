@@ -48,6 +48,7 @@ class CartesianImpedance : public Component {
   std::unique_ptr<kinematics::LwrKinematics> kinematics_;
 
   // State.
+  double previous_time_s_ = 0.0;
   bool have_previous_ = false;
   Vector7 q_ = Vector7::Zero(), q_previous_ = Vector7::Zero();
   Eigen::Isometry3d flange_previous_ = Eigen::Isometry3d::Identity();

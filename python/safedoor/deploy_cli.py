@@ -35,6 +35,28 @@ def _summary(d, wall_s: float) -> int:
     return status
 
 
+def _final_state(d) -> dict:
+    """Every component's state and every output port's last sample (NaN as null), for --final-json."""
+    import math
+
+    import numpy as np
+
+    def plain(v):
+        if v is None:
+            return None
+        a = np.asarray(v, dtype=float)
+        return [None if not math.isfinite(x) else x for x in a.ravel().tolist()] if a.ndim else (
+            float(a) if math.isfinite(float(a)) else None)
+
+    out = {"time": d.time, "components": {}}
+    for name in d.components:
+        c = d[name]
+        ports = {p: plain(c.ports[p].read()) for p in c.ports if not c.ports[p].is_input}
+        out["components"][name] = {"type": c.type, "state": c.state, "message": c.message,
+                                   "activity": c.activity_stats, "ports": ports}
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     p = OneLineParser(prog=PROG, description="Run a safedoor deployment file (Orocos cpf format).")
     p.add_argument("file", nargs="?", help="deployment XML file")
@@ -43,6 +65,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--lockstep", action="store_true", help="simulated time, as fast as possible (needs --duration)")
     p.add_argument("--duration", type=float, metavar="S", help="run for S seconds (simulated with --lockstep)")
     p.add_argument("--list", action="store_true", help="list every component type with its interface and exit")
+    p.add_argument("--final-json", metavar="FILE",
+                   help="at the end, write every component's state and output ports' last values to FILE")
     args = p.parse_args(argv)
 
     import safedoor  # after parsing, so that --help works even without the extension
@@ -75,6 +99,8 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.monotonic()
     try:
         d.apply_auto()
+        mode = "lockstep" if args.lockstep else "real time"
+        print(f"{PROG}: {args.file} running ({mode}); SIGINT or SIGTERM stops it", file=sys.stderr, flush=True)
         if args.lockstep:
             remaining = args.duration
             while remaining > 1e-12 and not stop["requested"]:
@@ -92,6 +118,11 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.monotonic() - t0
     d.stop()
     status = _summary(d, wall)
+    if args.final_json:
+        import json
+
+        with open(args.final_json, "w") as f:
+            json.dump(_final_state(d), f, indent=1)
     d.cleanup()
     return status
 

@@ -57,6 +57,10 @@ class RunOptions:
     realtime: bool = False
     seed: int = 0
     stall_task_after_s: float | None = None  # test hook: the task stops sending commands (a crashed script)
+    # Lockstep only: run door_sim_faults.xml, a UdpFaultProxy between emulator and controller, with these
+    # property overrides, e.g. {"drop_rate": 0.01, "faults_from_s": 3.0}. A rate named without its direction
+    # (drop_rate, corrupt_rate, delay_rate, reorder_rate, duplicate_rate) sets both msr_ and cmd_.
+    faults: dict | None = None
 
 
 @dataclass
@@ -75,15 +79,36 @@ def _fri_status(d: Deployment) -> dict:
     return named(v, FRI_STATUS_FIELDS) if v is not None else {}
 
 
+_BOTH_DIRECTIONS = ("drop_rate", "corrupt_rate", "delay_rate", "reorder_rate", "duplicate_rate")
+
+
+def _fault_overrides(faults: dict) -> dict:
+    out = {}
+    for k, v in faults.items():
+        for name in ([f"msr_{k}", f"cmd_{k}"] if k in _BOTH_DIRECTIONS else [k]):
+            out[f"FaultProxy.{name}"] = v
+    return out
+
+
 class _Lockstep:
-    """door_sim.xml in one process; the FRI component binds an ephemeral port, the emulator sends there."""
+    """door_sim.xml in one process; the FRI component binds an ephemeral port, the emulator sends there.
+
+    With faults: door_sim_faults.xml, the emulator sending to the fault proxy's port, the proxy to FRI's."""
 
     def __init__(self, opts: RunOptions):
         o = opts.scene.overrides()
         o.update({"FRI.local_port": 0, "LWRSim.seed": opts.seed})
-        self.d = Deployment.load(DEPLOYMENT / "door_sim.xml", overrides=o)
+        faulty = opts.faults is not None
+        if faulty:
+            o.update({"FaultProxy.krc_side_port": 0, **_fault_overrides(opts.faults)})
+        self.d = Deployment.load(DEPLOYMENT / ("door_sim_faults.xml" if faulty else "door_sim.xml"), overrides=o)
         self.d["FRI"].configure()
-        self.d["LWRSim"].properties["remote_port"] = int(self.d["FRI"].call("bound_port"))
+        krc_sends_to = int(self.d["FRI"].call("bound_port"))
+        if faulty:
+            self.d["FaultProxy"].properties["remote_port"] = krc_sends_to
+            self.d["FaultProxy"].configure()
+            krc_sends_to = int(self.d["FaultProxy"].call("bound_port"))
+        self.d["LWRSim"].properties["remote_port"] = krc_sends_to
         self.d.apply_auto()
 
     def advance(self, dt: float) -> None:
@@ -105,14 +130,36 @@ class _RealTime:
     def __init__(self, opts: RunOptions, port: int):
         sets = [f"LWRSim.remote_port={port}", f"LWRSim.seed={opts.seed}"]
         sets += [f"{k}={v}" for k, v in opts.scene.overrides().items()]
-        cmd = [str(Path(sys.executable).parent / "safedoor-deploy"), str(DEPLOYMENT / "lwr_sim.xml")]
+        import tempfile
+
+        self.final = Path(tempfile.mkdtemp(prefix="safedoor_rt_")) / "emulator.json"
+        cmd = [str(Path(sys.executable).parent / "safedoor-deploy"), str(DEPLOYMENT / "lwr_sim.xml"),
+               "--final-json", str(self.final)]
         for s in sets:
             cmd += ["--set", s]
         self.d = Deployment.load(DEPLOYMENT / "lwr_controller.xml", overrides={"FRI.local_port": port},
                                  lockstep=False)
-        self.d.apply_auto()
+        self.d.configure()  # binds the FRI port before the emulator sends to it
         self.sim = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        self._wait_until_running(timeout_s=20.0)
+        self.d.apply_auto()  # starts the components: FRI's timeout counts from here
         self.t0 = time.monotonic()
+
+    def _wait_until_running(self, timeout_s: float) -> None:
+        import select
+
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([self.sim.stderr], [], [], 0.1)
+            if ready:
+                line = self.sim.stderr.readline()
+                if "running" in line:
+                    return
+                if not line and self.sim.poll() is not None:
+                    break
+        self.close()
+        raise RunError(f"the emulator process did not start within {timeout_s} s "
+                       f"(status {self.sim.poll()}): {self.sim.stderr.read().strip() if self.sim.stderr else ''}")
 
     def advance(self, dt: float) -> None:
         time.sleep(dt)
@@ -127,11 +174,20 @@ class _RealTime:
             self.d.close()
         finally:
             if self.sim.poll() is None:
-                self.sim.terminate()
+                self.sim.terminate()  # safedoor-deploy stops cleanly on SIGTERM and writes --final-json
                 self.sim.wait(timeout=10)
 
     def door_angle_deg(self) -> float:
-        return float("nan")  # the simulator's truth lives in the other process
+        return float("nan")  # the simulator's truth lives in the other process: final_door_angle_deg()
+
+    def final_door_angle_deg(self) -> float:
+        import json
+
+        try:
+            v = json.loads(self.final.read_text())["components"]["LWRSim"]["ports"]["truthDoorAngle"]
+        except (OSError, KeyError, ValueError):
+            return float("nan")
+        return math.degrees(v) if v is not None else float("nan")
 
 
 def _wait_for_command_mode(link, d: Deployment, timeout_s: float = 3.0) -> None:
@@ -240,13 +296,15 @@ def run_door_opening(opts: RunOptions, progress: Callable[[str], None] | None = 
         final_angle = link.door_angle_deg()
         duration = link.now() - (t_start if "t_start" in locals() else 0.0)
         link.close()
+        if opts.realtime:
+            final_angle = link.final_door_angle_deg()
     log = np.array(rows) if rows else np.zeros((0, len(LOG_COLUMNS)))
     angles = log[:, 1] if len(log) else np.array([final_angle])
     summary = {
         "stop_reason": stop_reason,
         "stop_detail": detail,
         "door_angle_deg": final_angle,
-        "max_door_angle_deg": float(np.nanmax(angles)) if len(angles) else final_angle,
+        "max_door_angle_deg": float(np.nanmax(angles)) if np.isfinite(angles).any() else final_angle,
         "peak_force_z_n": peak_fz_task if peak_fz_task > -math.inf else 0.0,
         "peak_force_z_1ms_n": float(diag[_diag("peak_force_z_n")]) if diag is not None else None,
         "max_speed_z_mps": float(np.max(np.abs(speeds))) if speeds else 0.0,

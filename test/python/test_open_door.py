@@ -114,3 +114,16 @@ def test_bad_options_exit_2_with_one_line(args, message):
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and message in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_real_time_run_over_udp_between_two_processes():
+    """The emulator in a second process, the controller and the task here, on the wall clock (a few seconds)."""
+    r = run_door_opening(RunOptions(scene=DoorScene(obstacle_mass_kg=0.0), realtime=True, max_time_s=3.0))
+    s = r.summary
+    assert s["stop_reason"] == "timeout", s
+    # A shared 2-core machine may show BAD (jitter above half a cycle) for a moment; the KRC keeps
+    # command mode unless the quality is UNACCEPTABLE, and the run would then end with "error".
+    assert s["fri"]["min_quality"] != "UNACCEPTABLE", s
+    assert s["door_angle_deg"] > 3.0  # 2.5 s of pulling at up to 0.04 m/s on a 0.4 m door
+    assert s["max_speed_z_mps"] > 0.02
+    assert 2.5 < s["duration_s"] < 6.0
