@@ -1,0 +1,93 @@
+"""The virtual effector in closed loop on the door scene (lockstep): hold, pull, watchdog, diagnostics."""
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from safedoor import Deployment
+from safedoor.commands import FRI_STATUS_FIELDS, cartesian_command_vector
+from safedoor.door_task import DIAG_FIELDS
+from safedoor.strategy import DoorOpeningStrategy, StrategyParams
+from safedoor.tool import tool_frame
+
+TOOL = tool_frame(ROOT / "models" / "lwr4plus.urdf")
+
+
+@pytest.fixture
+def loop():
+    d = Deployment.load(ROOT / "deployment" / "door_sim.xml",
+                        overrides={"FRI.local_port": 0, "LWRSim.obstacle_mass_kg": 0.0})
+    d["FRI"].configure()
+    d["LWRSim"].properties["remote_port"] = int(d["FRI"].call("bound_port"))
+    d.apply_auto()
+    for _ in range(300):  # the KRC's link statistics need 100 answered cycles before command mode
+        d.step(0.01)
+        quality = d["FRI"].ports["friStatus"].read()[FRI_STATUS_FIELDS.index("quality")]
+        if quality >= 2 and d["FRI"].call("handshake_outcome") in ("none", "refused"):
+            d["FRI"].call("request_command_mode")
+        if d["LWRSim"].ports["truthFriState"].read() == 2:
+            break
+    assert d["LWRSim"].ports["truthFriState"].read() == 2
+    yield d
+    d.close()
+
+
+def run_for(d, seconds, command=None, period=0.01):
+    out = []
+    for _ in range(round(seconds / period)):
+        if command is not None:
+            d["TrajectoryGenerator"].ports["command"].write(cartesian_command_vector(command))
+        d.step(period)
+        out.append((d["CartesianImpedance"].ports["toolWrench"].read(), d["LWRSim"].ports["truthDoorAngle"].read(),
+                    d["LWRSim"].ports["truthTcpPose"].read()))
+    return out
+
+
+def test_zero_velocity_holds_the_door_with_less_than_a_newton(loop):
+    hold = DoorOpeningStrategy(StrategyParams(), tool=TOOL).hold()
+    trace = run_for(loop, 2.0, hold)
+    forces = np.array([np.linalg.norm(w[:3]) for w, _, _ in trace[50:]])
+    assert forces.max() < 1.0
+    assert abs(np.degrees(trace[-1][1])) < 0.5
+
+
+def test_a_pull_along_z_turns_the_door(loop):
+    s = DoorOpeningStrategy(StrategyParams(), tool=TOOL)
+    pull = s.hold()
+    pull.velocity[2] = 0.04
+    trace = run_for(loop, 3.0, pull)
+    assert np.degrees(trace[-1][1]) > 8.0  # about (3 s * 0.04 m/s) / 0.4 m = 17 degrees, less the start
+
+
+def test_watchdog_stops_the_motion_within_its_time(loop):
+    s = DoorOpeningStrategy(StrategyParams(), tool=TOOL)
+    pull = s.hold()
+    pull.velocity[2] = 0.04
+    run_for(loop, 2.0, pull)
+    # the task stops sending: within the watchdog time (0.05 s) D stops, and the door with it
+    trace = run_for(loop, 1.0, None)
+    assert loop["TrajectoryGenerator"].ports["watchdogTripped"].read() == 1.0
+    angles = np.degrees([a for _, a, _ in trace])
+    assert angles[-1] - angles[30] < 0.3  # still after the impedance settles (0.3 s)
+    diag = dict(zip(DIAG_FIELDS, loop["Diagnostics"].ports["record"].read()))
+    assert diag["watchdog_tripped"] == 1.0
+    assert "watchdog" in loop["Diagnostics"].call("message")
+
+
+def test_diagnostics_reports_the_link_and_every_component(loop):
+    run_for(loop, 0.2)
+    diag = dict(zip(DIAG_FIELDS, loop["Diagnostics"].ports["record"].read()))
+    assert loop["Diagnostics"].call("field_names").split() == DIAG_FIELDS
+    assert diag["fri_state"] == 2 and diag["fri_quality"] >= 2
+    assert diag["answer_rate"] > 0.99 and diag["miss_counter"] == 0
+    assert diag["wrench_samples"] > 150  # every 1 ms sample through the circular buffer
+    report = loop["Diagnostics"].call("report")
+    for name in ("FRI (FRIComponent): Running", "TrajectoryGenerator", "CartesianImpedance", "LWRSim (LWRSim): Running"):
+        assert name in report
+
+
+def test_diagnostics_error_when_the_emulator_stops(loop):
+    loop["LWRSim"].stop()
+    run_for(loop, 0.3)
+    assert loop["FRI"].state == "RunTimeError"
+    assert loop["Diagnostics"].ports["level"].read() == 2
+    assert "FRI is in RunTimeError: no FRI measurement" in loop["Diagnostics"].call("message")
