@@ -6,5 +6,3 @@ add_library(safedoor_controllers STATIC
   register.cpp)
 target_include_directories(safedoor_controllers PUBLIC ${PROJECT_SOURCE_DIR}/components)
 target_link_libraries(safedoor_controllers PUBLIC safedoor_runtime safedoor_kinematics)
-# Default of CartesianImpedance.urdf_path when $SAFEDOOR_SOURCE_DIR is not set.
-target_compile_definitions(safedoor_controllers PRIVATE SAFEDOOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,32 +1,18 @@
 #include "controllers/cartesian_impedance.hpp"
 
 #include <algorithm>
-
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 
 #include "controllers/impedance_law.hpp"
 #include "kinematics/lwr_kinematics.hpp"
+#include "runtime/source_tree.hpp"
 
 namespace safedoor::control {
-namespace {
-
-// $SAFEDOOR_SOURCE_DIR, else the source tree this was built from.
-std::string default_urdf_path() {
-  const char* env = std::getenv("SAFEDOOR_SOURCE_DIR");
-#ifdef SAFEDOOR_SOURCE_DIR
-  const std::string root = env && *env ? env : SAFEDOOR_SOURCE_DIR;
-#else
-  const std::string root = env && *env ? env : ".";
-#endif
-  return root + "/models/lwr4plus.urdf";
-}
-
-}  // namespace
 
 CartesianImpedance::CartesianImpedance(const std::string& name)
-    : Component(name), urdf_path_(default_urdf_path()), torque_limits_(lwr_torque_limits()) {
+    : Component(name), urdf_path_(source_path("models/lwr4plus.urdf")), torque_limits_(lwr_torque_limits()) {
   add_property("urdf_path", urdf_path_, "robot model (default: $SAFEDOOR_SOURCE_DIR/models/lwr4plus.urdf)");
   add_property("tip_link", tip_link_, "URDF link of the wrist frame W, where FRI's msrCartPos is");
   add_property("nullspace_damping", nullspace_damping_, "damping of the elbow's self-motion; 0 = off", "Nms/rad")

@@ -16,5 +16,3 @@ add_library(safedoor_lwr_sim STATIC
 target_include_directories(safedoor_lwr_sim PUBLIC ${PROJECT_SOURCE_DIR}/components)
 target_link_libraries(safedoor_lwr_sim
   PUBLIC safedoor_door_scene safedoor_fri safedoor_kinematics safedoor_runtime mujoco::mujoco)
-# Default of LWRSim.models_dir when $SAFEDOOR_SOURCE_DIR is not set.
-target_compile_definitions(safedoor_lwr_sim PRIVATE SAFEDOOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,7 @@
 // LWRSim: interface and lifecycle. The cycle is in lwr_sim_cycle.cpp.
 #include "lwr_sim/lwr_sim.hpp"
 
+#include "runtime/source_tree.hpp"
 #include "runtime/activity.hpp"
 
 #include <linux/sockios.h>
@@ -16,16 +17,6 @@
 namespace safedoor::sim {
 namespace {
 
-// $SAFEDOOR_SOURCE_DIR/models, else the source tree this was built from.
-std::string default_models_dir() {
-  const char* env = std::getenv("SAFEDOOR_SOURCE_DIR");
-#ifdef SAFEDOOR_SOURCE_DIR
-  const std::string root = env && *env ? env : SAFEDOOR_SOURCE_DIR;
-#else
-  const std::string root = env && *env ? env : ".";
-#endif
-  return root + "/models";
-}
 
 JointVector joints(double a1, double a2, double a3, double a4, double a5, double a6, double a7) {
   JointVector v;
@@ -47,7 +38,7 @@ std::string one_of(const std::string& v, const char* a, const char* b) {
 
 LWRSim::LWRSim(const std::string& name)
     : Component(name),
-      models_dir_(default_models_dir()),
+      models_dir_(source_path("models")),
       // Elbow bent, wrist bent: far from the shoulder, elbow and wrist singularities.
       q0_(joints(0.2, 0.5, -0.2, -1.3, 0.2, 0.8, 0.0)),
       hold_stiffness_(JointVector::Constant(1000.0)),

@@ -2,6 +2,8 @@
 // does not touch the heap: malloc is counted around the cycles.
 #include <gtest/gtest.h>
 
+#include "heap_counter.hpp"
+
 #include <cstddef>
 #include <cstdlib>
 
@@ -10,28 +12,13 @@
 #include "harness.hpp"
 #include "kinematics/lwr_kinematics.hpp"
 
-#if !defined(__SANITIZE_ADDRESS__)
-// glibc's own allocator; operator new and Eigen both end up in malloc, so counting it is enough.
-extern "C" void* __libc_malloc(std::size_t size);
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-void* volatile g_probe = nullptr;
-}  // namespace
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(size);
-}
-#endif
 
 using namespace safedoor;
 using namespace safedoor::control;
 using namespace safedoor::control::test;
 
 TEST(NoAllocation, ControllerCyclesDoNotAllocate) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "AddressSanitizer owns malloc";
-#else
+  SAFEDOOR_REQUIRE_HEAP_COUNTER();
   Probe probe;
   TrajectoryGenerator tg("TG");
   CartesianImpedance ci("Impedance");
@@ -59,18 +46,13 @@ TEST(NoAllocation, ControllerCyclesDoNotAllocate) {
   const Jacobian j = kin.jacobian(q);
   const Eigen::Isometry3d w = kin.forward(q);
 
-  g_counting = true;
-  g_probe = std::malloc(64);  // proves that the counter sees allocations at all (volatile: not elided)
-  g_counting = false;
-  std::free(g_probe);
   double sink = 0.0;
-  ASSERT_GT(g_allocations, 0);
-  g_allocations = 0;
+  long allocations = 0;
   for (int cycle = 0; cycle < 200; ++cycle) {
     if (cycle % 10 == 0) {  // the host side may allocate
       ASSERT_TRUE(tg.port("command")->host_write(flat, err)) << err;
     }
-    g_counting = true;
+    heap::begin();
     q[0] += 1e-5;
     flange.write(w);
     q_in.write(q);
@@ -78,12 +60,11 @@ TEST(NoAllocation, ControllerCyclesDoNotAllocate) {
     wrench.write(Vector6::Zero());
     tg_clock.step();
     ci_clock.step();
-    g_counting = false;
+    allocations += heap::end();
   }
-  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(allocations, 0);
   sink += torque.get()[0];
   EXPECT_EQ(tg.state(), TaskState::Running);
   EXPECT_EQ(ci.state(), TaskState::Running);
   EXPECT_NE(sink, 0.0);
-#endif
 }

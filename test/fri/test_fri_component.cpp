@@ -11,6 +11,8 @@
 #include "wire_bytes.hpp"
 
 #include <gtest/gtest.h>
+
+#include "heap_counter.hpp"
 #include <poll.h>
 
 #include <atomic>
@@ -21,18 +23,6 @@
 #include <string>
 #include <thread>
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// Counts heap allocations, for the per-cycle test; otherwise plain malloc.
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace safedoor::fri {
 namespace {
@@ -505,14 +495,15 @@ TEST_F(FriComponentTest, ThePerCyclePathAllocatesNothing) {
   std::string err;
   FriCommand c;
   int answered = 0;
-  const long before = g_allocations.load();
+  SAFEDOOR_REQUIRE_HEAP_COUNTER();
+  heap::begin();
   for (int i = 0; i < 500; ++i) {
     krc.send();
     wait_readable(fri.event_fds().at(0), 1000);
     if (!ex.step(0.001, err)) break;
     if (krc.receive(c)) ++answered;
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(heap::end(), 0);
   EXPECT_EQ(answered, 500);
 }
 

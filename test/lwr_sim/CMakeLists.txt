@@ -8,4 +8,4 @@ safedoor_add_gtest(test_door_scene
 safedoor_add_gtest(test_lwr_sim
   SOURCES test_krc_joint_law.cpp test_lwr_sim_dynamics.cpp test_lwr_sim_link.cpp test_lwr_sim_door.cpp
           test_lwr_sim_alloc.cpp
-  LIBS safedoor_lwr_sim safedoor_fri)
+  LIBS safedoor_lwr_sim safedoor_fri safedoor_heap_counter)

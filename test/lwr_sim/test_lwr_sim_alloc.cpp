@@ -4,21 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include "heap_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace safedoor::sim {
 namespace {
@@ -29,9 +20,10 @@ TEST(LwrSimAllocation, CyclesAllocateNothing) {
   ASSERT_TRUE(rig.enter_command_mode());
   rig.sim().call("apply_external_wrench", {-5.0, 0.0, 0.0, 0.0, 0.0, 0.0});
   rig.step(0.1);
-  const long before = g_allocations.load();
+  SAFEDOOR_REQUIRE_HEAP_COUNTER();
+  heap::begin();
   rig.step(0.5);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(heap::end(), 0);
   EXPECT_EQ(rig.sim().status().state, fri::FriState::Command);
 }
 

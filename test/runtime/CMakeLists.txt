@@ -2,5 +2,5 @@ safedoor_add_gtest(test_runtime
   SOURCES test_lifecycle.cpp test_ports.cpp test_properties_operations.cpp test_activities.cpp
   LIBS safedoor_test_components)
 safedoor_add_gtest(test_deployer SOURCES test_deployer.cpp LIBS safedoor_test_components)
-# Counts heap allocations with a replaced operator new; kept apart so it counts nothing else.
-safedoor_add_gtest(test_no_allocation SOURCES test_no_allocation.cpp LIBS safedoor_test_components)
+# Counts heap allocations (test/components/heap_counter.hpp).
+safedoor_add_gtest(test_no_allocation SOURCES test_no_allocation.cpp LIBS safedoor_test_components safedoor_heap_counter)

@@ -1,6 +1,8 @@
 // After configure, writing and reading fixed-size samples must not touch the heap.
 #include <gtest/gtest.h>
 
+#include "heap_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -8,17 +10,6 @@
 #include "runtime/deployment.hpp"
 #include "test_components.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace safedoor;
 
@@ -43,14 +34,15 @@ TEST(NoAllocation, WriteAndReadOfFixedSizeSamples) {
   ASSERT_TRUE(out.connect_to(in_buf, ConnPolicy::buffer(8), err));
   ASSERT_TRUE(out.connect_to(in_circ, ConnPolicy::circular(8), err));
   Jac j = Jac::Random(), got;
-  long before = g_allocations.load();
+  SAFEDOOR_REQUIRE_HEAP_COUNTER();
+  heap::begin();
   for (int i = 0; i < 10000; ++i) {
     out.write(j);
     in_data.read(got);
     if (i % 3 == 0) in_buf.read(got);
     in_circ.read(got);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(heap::end(), 0);
 }
 
 TEST(NoAllocation, LockstepCyclesOfTheSampleDeployment) {
@@ -58,7 +50,8 @@ TEST(NoAllocation, LockstepCyclesOfTheSampleDeployment) {
   auto d = Deployment::load(std::string(SAFEDOOR_SOURCE_DIR) + "/deployment/sample_counter.xml", {}, RunMode::Lockstep);
   ASSERT_TRUE(d->apply_auto());
   ASSERT_TRUE(d->step(0.01));  // warm up
-  long before = g_allocations.load();
+  SAFEDOOR_REQUIRE_HEAP_COUNTER();
+  heap::begin();
   ASSERT_TRUE(d->step(1.0));
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(heap::end(), 0);
 }
