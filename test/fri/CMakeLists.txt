@@ -3,4 +3,4 @@ safedoor_add_gtest(test_fri_codec
   SOURCES test_fri_codec.cpp test_link_quality.cpp test_krc_state_machine.cpp
   LIBS safedoor_fri_codec)
 # FRIComponent against a fake KRC on loopback UDP.
-safedoor_add_gtest(test_fri_component SOURCES test_fri_component.cpp LIBS safedoor_fri)
+safedoor_add_gtest(test_fri_component SOURCES test_fri_component.cpp LIBS safedoor_fri safedoor_heap_counter)
