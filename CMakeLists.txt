@@ -41,6 +41,7 @@ endfunction()
 
 add_subdirectory(components)
 add_subdirectory(test)
+add_subdirectory(bench)
 if(SAFEDOOR_PYTHON)
   add_subdirectory(python)
 endif()

@@ -1,0 +1,189 @@
+// The runtime's overhead against the size of a deployment, in lockstep, with the sample components
+// (test/components: Counter, Adder). Each case is a deployment file written to /tmp and loaded as
+// the deployer loads any other:
+//   chain:   a periodic 1 ms Counter and N-1 Adders as its slaves, each reading the previous sum;
+//   fan-out: a Counter and 64 Adder slaves, of which N read Counter.count (one connection each),
+//            so the number of components stays the same and only the connections change;
+//   port:    OutputPort<double>::write with N DATA connections, no components (the write alone).
+// The cost per cycle is the wall time of Deployment::step over many cycles; the slopes of the
+// fitted lines are the cost per component-cycle and per connection-write.
+//
+//   bench_scaling [--cycles N] [--json FILE]
+#include "runtime/deployment.hpp"
+#include "runtime/port.hpp"
+#include "test_components.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace safedoor;
+
+namespace {
+
+const std::vector<int> kSizes = {1, 2, 4, 8, 16, 32, 64};
+
+std::string component(const std::string& name, const std::string& type, const std::string& activity,
+                      const std::vector<std::pair<std::string, std::string>>& ports) {
+  std::ostringstream s;
+  s << "  <struct name=\"" << name << "\" type=\"" << type << "\">\n" << activity
+    << "    <simple name=\"AutoConf\" type=\"boolean\"><value>1</value></simple>\n"
+    << "    <simple name=\"AutoStart\" type=\"boolean\"><value>1</value></simple>\n";
+  if (!ports.empty()) {
+    s << "    <struct name=\"Ports\" type=\"PropertyBag\">\n";
+    for (auto& [port, conn] : ports)
+      s << "      <simple name=\"" << port << "\" type=\"string\"><value>" << conn << "</value></simple>\n";
+    s << "    </struct>\n";
+  }
+  s << "  </struct>\n";
+  return s.str();
+}
+
+const char* kPeriodic =
+    "    <struct name=\"Activity\" type=\"PeriodicActivity\">\n"
+    "      <simple name=\"Period\" type=\"double\"><value>0.001</value></simple>\n    </struct>\n";
+const char* kSlave =
+    "    <struct name=\"Activity\" type=\"SlaveActivity\">\n"
+    "      <simple name=\"Master\" type=\"string\"><value>C</value></simple>\n    </struct>\n";
+
+// Counter C, then `adders` Adder slaves; reads(i) is the connection Adder i reads as `a` ("" none),
+// writes(i) the one its `sum` feeds ("" none).
+template <typename R, typename W>
+std::string deployment_xml(int adders, const std::string& counter_out, R reads, W writes) {
+  std::string x = "<?xml version=\"1.0\"?>\n<properties>\n";
+  std::vector<std::pair<std::string, std::string>> cp;
+  if (!counter_out.empty()) cp.push_back({"count", counter_out});
+  x += component("C", "Counter", kPeriodic, cp);
+  for (int i = 1; i <= adders; ++i) {
+    std::vector<std::pair<std::string, std::string>> p;
+    if (!reads(i).empty()) p.push_back({"a", reads(i)});
+    if (!writes(i).empty()) p.push_back({"sum", writes(i)});
+    x += component("A" + std::to_string(i), "Adder", kSlave, p);
+  }
+  return x + "</properties>\n";
+}
+
+// A loaded, started deployment (the XML goes through a temporary file, as any deployment file does).
+std::unique_ptr<Deployment> load(const std::string& xml) {
+  char path[] = "/tmp/bench_scaling_XXXXXX.xml";
+  const int fd = mkstemps(path, 4);
+  if (fd < 0) { std::perror("mkstemps"); std::exit(1); }
+  close(fd);
+  std::ofstream(path) << xml;
+  auto d = Deployment::load(path, {}, RunMode::Lockstep);
+  std::remove(path);
+  if (Result r = d->apply_auto(); !r.ok) { std::fprintf(stderr, "%s\n", r.message.c_str()); std::exit(1); }
+  d->step(0.1);  // warm-up
+  return d;
+}
+
+// Wall time per 1 ms cycle (ns) over `cycles` cycles.
+double ns_per_cycle(Deployment& d, long cycles) {
+  const int64_t t0 = monotonic_ns();
+  d.step(0.001 * static_cast<double>(cycles));
+  return static_cast<double>(monotonic_ns() - t0) / static_cast<double>(cycles);
+}
+
+// One output port with n DATA connections, written alone (no components).
+struct FanOutPort {
+  OutputPort<double> out{"out"};
+  std::vector<std::unique_ptr<InputPort<double>>> ins;
+  explicit FanOutPort(int n) {
+    std::string err;
+    for (int i = 0; i < n; ++i) {
+      ins.push_back(std::make_unique<InputPort<double>>("in" + std::to_string(i)));
+      out.connect_to(*ins.back(), ConnPolicy::data(), err);
+    }
+  }
+  double ns_per_write(long writes) {
+    double x = 0.0;
+    const int64_t t0 = monotonic_ns();
+    for (long k = 0; k < writes; ++k) out.write(x += 1.0);
+    return static_cast<double>(monotonic_ns() - t0) / static_cast<double>(writes);
+  }
+};
+
+// Least-squares line y = a + b x.
+std::pair<double, double> fit(const std::vector<int>& xs, const std::vector<double>& ys) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    sx += xs[i]; sy += ys[i]; sxx += double(xs[i]) * xs[i]; sxy += xs[i] * ys[i];
+  }
+  const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return {(sy - b * sx) / n, b};
+}
+
+std::string json_array(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long cycles = 20000;
+  std::string json;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--cycles" && i + 1 < argc) cycles = std::atol(argv[++i]);
+    else if (a == "--json" && i + 1 < argc) json = argv[++i];
+    else { std::fprintf(stderr, "usage: bench_scaling [--cycles N] [--json FILE]\n"); return 2; }
+  }
+  if (cycles < 1) cycles = 1;
+  samples::register_test_components();
+  auto conn = [](int i) { return "s" + std::to_string(i); };
+  auto none = [](int) { return std::string(); };
+
+  // Every case is built first, then timed in 5 interleaved rounds, each keeping its fastest: the
+  // machine's other load drifts, and cases timed minutes apart would measure the drift.
+  std::vector<std::unique_ptr<Deployment>> chains, fans;
+  std::vector<std::unique_ptr<FanOutPort>> ports;
+  for (int n : kSizes) {
+    // chain of n components: C -> A1 -> ... -> A(n-1); the last sum feeds nothing.
+    chains.push_back(load(deployment_xml(n - 1, n > 1 ? conn(0) : "", [&](int i) { return conn(i - 1); },
+                                         [&](int i) { return i < n - 1 ? conn(i) : std::string(); })));
+    // fan-out: 64 Adders, the first n read C.count.
+    fans.push_back(load(deployment_xml(64, "fan", [&](int i) { return i <= n ? std::string("fan") : std::string(); }, none)));
+    ports.push_back(std::make_unique<FanOutPort>(n));
+  }
+  const std::size_t k = kSizes.size();
+  std::vector<double> chain(k, 1e300), fan(k, 1e300), port(k, 1e300);
+  for (int round = 0; round < 5; ++round)
+    for (std::size_t i = 0; i < k; ++i) {
+      chain[i] = std::min(chain[i], ns_per_cycle(*chains[i], cycles));
+      fan[i] = std::min(fan[i], ns_per_cycle(*fans[i], cycles));
+      port[i] = std::min(port[i], ports[i]->ns_per_write(cycles * 10));
+    }
+  std::printf("runtime scaling, lockstep, %ld cycles of 1 ms per case (best of 5 interleaved rounds)\n", cycles);
+  std::printf("  %4s %14s %16s %16s %10s\n", "N", "chain ns/cycle", "ns/component", "fan-out ns/cycle", "write ns");
+  for (std::size_t i = 0; i < k; ++i)
+    std::printf("  %4d %14.0f %16.1f %16.0f %10.1f\n", kSizes[i], chain[i], chain[i] / kSizes[i], fan[i], port[i]);
+  const auto [ca, cb] = fit(kSizes, chain);
+  const auto [fa, fb] = fit(kSizes, fan);
+  const auto [pa, pb] = fit(kSizes, port);
+  // Linearity: the cost per component at 64 against that at 1 (1.0 for a straight line through 0).
+  const double growth = chain.back() / kSizes.back() / chain.front();
+  std::printf("  per component-cycle     %.1f ns (chain fit: %.0f ns + %.1f ns x N; per component %.0f ns at N = 1, "
+              "%.0f ns at N = 64: x %.2f)\n", cb, ca, cb, chain.front(), chain.back() / kSizes.back(), growth);
+  std::printf("  per connection (fan-out) %.1f ns per reader added (write into its channel + its read); "
+              "64 components cost %.0f ns + %.1f ns x readers\n", fb, fa, fb);
+  std::printf("  per connection-write    %.1f ns (OutputPort<double>::write: %.1f ns + %.1f ns x connections)\n",
+              pb, pa, pb);
+  if (!json.empty()) {
+    std::ofstream f(json);
+    f << "{\"cycles\": " << cycles << ", \"sizes\": [1, 2, 4, 8, 16, 32, 64],\n \"chain_ns\": " << json_array(chain)
+      << ",\n \"fanout_ns\": " << json_array(fan) << ",\n \"write_ns\": " << json_array(port)
+      << ",\n \"chain_fit\": [" << ca << ", " << cb << "], \"fanout_fit\": [" << fa << ", " << fb
+      << "], \"write_fit\": [" << pa << ", " << pb << "], \"chain_growth\": " << growth << "}\n";
+  }
+  return 0;
+}

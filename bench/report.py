@@ -1,0 +1,218 @@
+"""docs/benchmarks.md from the figures of one bench/run_all.py run (the notes are written against them)."""
+from __future__ import annotations
+
+
+def _met(ok: bool) -> str:
+    return "met" if ok else "**missed**"
+
+
+def _load(info: dict, name: str) -> str:
+    load = info.get("load_before", {}).get(name)
+    return "" if load is None else f"(Load average over the minute before this run: {load:.2f}, on {info['nproc']} CPUs.)\n"
+
+
+def _targets(r: dict) -> list[tuple[str, str, str, bool]]:
+    c, s, l, rt = r["controller"], r["scaling"], r["lockstep"], r["realtime"]["idle"]
+    q = {0: "UNACCEPTABLE", 1: "BAD", 2: "OK", 3: "PERFECT"}
+    return [
+        ("controller cycle, median", f"{c['median_us']:.2f} µs", "≤ 5 µs", c["median_us"] <= 5),
+        ("controller cycle, p99.9", f"{c['p999_us']:.1f} µs", "≤ 25 µs", c["p999_us"] <= 25),
+        ("heap allocations per controller cycle", f"{c['allocations'] / c['total_cycles']:g}", "0", c["allocations"] == 0),
+        ("runtime cost per component-cycle", f"{s['chain_fit'][1]:.0f} ns; per component ×{s['chain_growth']:.2f} "
+         "from 1 to 64 components", "linear (×1.5 at most), small", s["chain_growth"] <= 1.5),
+        ("lockstep: stack over bare physics", f"+{100 * (l['ratio'] - 1):.0f} %", "≤ +25 %", l["ratio"] <= 1.25),
+        ("lockstep: real-time factor of the loop", f"{l['rtf_loop']:.1f}", "≥ 30", l["rtf_loop"] >= 30),
+        ("real time, idle: lowest FRI quality", q[int(rt["worst"]["quality"])], "≥ OK", rt["worst"]["quality"] >= 2),
+        ("real time, idle: KRC misses (miss_counter)", f"{rt['miss_counter']:.0f} in {rt['seconds']:.0f} s", "0",
+         rt["miss_counter"] == 0),
+    ]
+
+
+def write_report(info: dict, commands: dict, texts: dict, r: dict) -> str:
+    c, s, b, l, rt = r["controller"], r["scaling"], r["bare"], r["lockstep"], r["realtime"]
+    idle, busy = rt["idle"], rt.get("busy")
+    wake = idle.get("wakeup") or {}
+    fifo = idle["fifo_threads"]
+    fifo_note = ("Both 1 ms activities (the emulator's and FRI's) got `SCHED_FIFO`, priority 90."
+                 if fifo["controller"] >= 1 and fifo["emulator"] >= 1 else
+                 f"`SCHED_FIFO` was refused (threads with it: controller {fifo['controller']}, emulator "
+                 f"{fifo['emulator']}), so both 1 ms activities ran `SCHED_OTHER`.")
+    quality = ["UNACCEPTABLE", "BAD", "OK", "PERFECT"]
+    busy_note = "" if not busy else (
+        f"With the busy loop pinned to the second core: {busy['miss_counter']:.0f} misses (idle "
+        f"{idle['miss_counter']:.0f}), lowest quality {quality[int(busy['worst']['quality'])]}, "
+        f"{busy['superseded']:.0f} measurements superseded (idle {idle['superseded']:.0f}), the bare thread's "
+        f"wake-ups later than 500 µs {(busy.get('wakeup') or {}).get('over_500us', '?')} (idle "
+        f"{wake.get('over_500us', '?')}), hypervisor steal {busy['steal_s'] * 1e3:.0f} ms (idle "
+        f"{idle['steal_s'] * 1e3:.0f} ms); load average {busy['load'][0]:.1f} to {busy['load'][1]:.1f} (idle run "
+        f"{idle['load'][0]:.1f} to {idle['load'][1]:.1f}), the busy loop counting 1. "
+        + ("Inside the machine the 1 ms threads run `SCHED_FIFO` and preempt the busy loop at once; that the bare "
+           "thread suffers alongside the link, and the steal time with them, suggests the busy core costs this "
+           "virtual machine CPU time at the host, which no priority inside it can prevent."
+           if fifo["controller"] >= 1 else "Without `SCHED_FIFO` the busy loop competes with the 1 ms threads."))
+    vs = {v["name"]: 100 * (v["us_per_step"] / b["us_per_step"] - 1) for v in b["variants"]}
+    spare = [vs.get("door panel collides with the box only", 0), vs.get("no floor plane", 0)]
+    spare_note = ("changes nothing beyond the noise" if max(map(abs, spare)) < 5
+                  else f"changes the cost by {spare[0]:+.0f} % and {spare[1]:+.0f} %")
+    friction_note = f"{vs.get('no joint frictionloss rows', 0):+.0f} %"
+    rows = "\n".join(f"| {n} | {m} | {t} | {_met(ok)} |" for n, m, t, ok in _targets(r))
+    stages = sorted(b["stages_us"].items(), key=lambda kv: -kv[1])
+    total = sum(b["stages_us"].values())
+    variants = "\n".join(f"| {v['name']} | {v['us_per_step']:.2f} µs | {vs[v['name']]:+.0f} % |" for v in b["variants"])
+    compute_us = c["decode_us"] + c["trajectory_generator_us"] + c["cartesian_impedance_us"] + c["encode_us"]
+    pc, st = l["per_cycle_us"], l["stepping_us"]
+    gain = 1 - st["0.01"] / st["0.001"]
+    step_note = (f"stepping 10 ms per call would save about {100 * gain:.0f} %" if gain > 0.05
+                 else "the call granularity costs little (within the noise)")
+    out = f"""# Benchmarks
+
+Measured by `make bench` (`bench/run_all.sh`, which runs `bench/run_all.py`); this file and
+`docs/bench_scaling.png` are written by it. No test asserts a timing: `test/python/test_bench_smoke.py`
+only runs each benchmark briefly so that they keep working.
+
+| machine | |
+|---|---|
+| date | {info['date']} |
+| CPU | {info['cpu']}, `nproc` = {info['nproc']} |
+| kernel | {info['kernel']} (a virtual machine: see the real-time section) |
+| load average at start | {' '.join(f'{x:.2f}' for x in info['load'])} |
+| commit | {info['commit']} (and any uncommitted changes) |
+| build | Release (`-O3`), GCC, MuJoCo 2.2.2 from Debian |
+
+## Figures against the targets
+
+| figure | measured | target | |
+|---|---|---|---|
+{rows}
+
+## 1. Per-cycle cost of the controller side
+
+```
+{commands['controller']}
+```
+```
+{texts['controller']}
+```
+{_load(info, 'controller')}
+The real components wired by `deployment/lwr_controller.xml` (loaded with `Deployment::load`, lockstep):
+the bench plays the KRC and sends each measurement datagram (command mode, JNT_IMP, the arm moving along a
+joint-space sine, its frame and Jacobian from the URDF) from its own `UdpSocket` over loopback, waits until
+it is readable, then times one cycle of the FRI component's activity: draining the socket (two `recvfrom`,
+the second finding it empty), decoding, publishing, the slaves TrajectoryGenerator and CartesianImpedance,
+encoding and `sendto` of the answer; the answer is then checked (reflected sequence, JNT_IMP flags). The
+task layer's command is written every 10 cycles outside the timed part, as the Python task does every 10
+ms. Allocations are counted inside the timed part by a replaced `operator new` and a wrapped `malloc` (Eigen
+allocates with `malloc`); the counters are proved to see allocations before the run. The parts are the
+codec's median in a loop and the slaves' mean cycle time from their activities: the computing (decode,
+both slaves, encode) takes {compute_us:.1f} µs of the {c['median_us']:.1f} µs median, and the rest is
+mostly the three socket calls, which the real deployment makes too. The tail (p99.9, max) is most likely
+the machine's rather than the code's: the cycle does the same work every time, allocates nothing, and
+section 4 shows how often this virtual machine stalls even a bare thread.
+
+## 2. Scaling of the runtime
+
+```
+{commands['scaling']}
+```
+```
+{texts['scaling']}
+```
+{_load(info, 'scaling')}
+![cost per cycle against components and connections](bench_scaling.png)
+
+Each case is a deployment file written to `/tmp` and loaded like any other, stepped in lockstep:
+a chain is a periodic 1 ms Counter with N-1 Adder slaves, each reading the previous one's sum; the fan-out
+keeps 65 components (a Counter and 64 Adder slaves) and connects N of them to `Counter.count`, so only the
+connections change; the last column writes one `OutputPort<double>` with N DATA connections and no
+components. The runtime's cost grows linearly: about {s['chain_fit'][1]:.0f} ns per component-cycle
+(the activity's bookkeeping with two clock reads, the update, its port writes, each also feeding a
+monitoring tap), rising by {100 * (s['chain_growth'] - 1):.0f} % per component from 1 to 64 components
+(probably as the working set outgrows the L1 cache), and {s['write_fit'][1]:.0f} ns per connection-write. A 64-component deployment costs
+{s['chain_ns'][-1] / 1e3:.1f} µs per 1 ms cycle, under 1 % of the cycle.
+
+## 3. Lockstep throughput and the model's cost
+
+```
+{commands['lockstep']}
+```
+```
+{texts['lockstep']}
+```
+{_load(info, 'lockstep')}
+The stack is the default door opening, `run_door_opening(RunOptions())`; set-up (loading, model
+compilation, inverse kinematics) is timed apart and left out of the loop's real-time factor. The floor is
+`bench_bare_mujoco`: the same scene and model settings as the emulator (semi-implicit Euler, the emulator's
+joint friction), stepped by `mj_step1`/`mj_step2` with the arm gravity-compensated through `qfrc_applied`
+and the door driven open along a 4.5 °/s ramp by a hinge torque, so it meets and pushes the box as in the
+task, for the same simulated time; the two are run alternately and each keeps its fastest of three.
+
+Per 1 ms cycle the stack spends {l['loop_us_per_cycle']:.1f} µs: the emulator {pc.get('LWRSim', 0):.1f} µs, of
+which {2 * l['bare']['us_per_step']:.1f} µs are the two physics steps of the bare floor (the rest: law (5) at each
+substep, the readout of frame, Jacobian, mass matrix and gravity torque, the external-wrench estimate, FRI
+encode and `sendto`); the controller {pc.get('FRI', 0):.1f} µs (section 1's cycle); and {l['loop_us_per_cycle'] - pc.get('LWRSim', 0) - pc.get('FRI', 0) - pc.get('Diagnostics', 0):.1f} µs in
+the executor, its `poll` of the FRI socket and the Python task loop. `door_task.py` steps the deployment
+1 ms per call although it acts every 10 ms; the deployment alone, stepped in 1 ms, 10 ms and 1 s calls,
+costs {st['0.001']:.1f}, {st['0.01']:.1f} and {st['1.0']:.1f} µs per cycle, so {step_note}.
+
+To reach +25 % the stack would have to fit everything besides MuJoCo's two steps into
+{0.25 * 2 * l['bare']['us_per_step']:.1f} µs per cycle; the emulator's own work beyond physics
+({pc.get('LWRSim', 0) - 2 * l['bare']['us_per_step']:.1f} µs) and the controller's ({pc.get('FRI', 0):.1f} µs)
+together take {pc.get('LWRSim', 0) - 2 * l['bare']['us_per_step'] + pc.get('FRI', 0):.1f} µs, and part of both is the design's choice to send real FRI datagrams through the kernel
+in lockstep too (four socket calls and two `poll`s per cycle).
+
+### The model
+
+```
+{commands['bare']}
+```
+```
+{texts['bare']}
+```
+{_load(info, 'bare')}
+Where a step goes (MuJoCo's stage timers, {total:.1f} µs per step with the timers on):
+{', '.join(f'{k} {v:.1f} µs' for k, v in stages[:4])}. Every contact is one the experiment needs: the box
+standing on the counter (about four points) and the door panel against the box once it is reached; the
+arm's and the handle's geoms are already visual only (`contype = conaffinity = 0`), so no arm contact is
+ever tested. About {b['nefc']:.0f} constraint rows per step: the weld (6), the seven joints' dry friction
+(`frictionloss`, 7), the hinge's friction and limit, and 4 pyramidal rows per contact. Newton converges in
+{b['iterations']:.1f} iterations, so the iteration limit and tolerance cost nothing.
+
+The same run with one setting changed in memory (the model files are unchanged):
+
+| setting | µs per step | vs as built |
+|---|---|---|
+{variants}
+
+The model is already built with the cheapest settings that keep its physics: Newton beats PGS and CG,
+pyramidal cones beat elliptic ones, and sparing the contacts that could be spared (the panel against the
+cabinet, the floor plane) {spare_note}, because the broad phase already discards those pairs. The only
+setting that saves time removes physics: the joints' dry friction rows ({friction_note}).
+
+## 4. Real time: two processes over loopback UDP
+
+```
+{commands['realtime']}
+```
+```
+{texts['realtime']}
+```
+{_load(info, 'realtime')}
+The emulator runs in `safedoor-deploy deployment/lwr_sim.xml` (a second process), the controller from
+`deployment/lwr_controller.xml` on real threads in the benchmark's process; once the KRC's quality is OK
+the FRI component's `request_command_mode` is called, and during the run the task layer's hold command
+(zero velocity, the task's impedance) is written every 10 ms while `friStatus` is sampled. {fifo_note} The "meanwhile" line is `bench_wakeup`, a small
+cyclictest run alongside for the same seconds: one more `SCHED_FIFO` thread sleeping to absolute 1 ms
+deadlines, with none of the stack.
+
+This machine is a 2-vCPU virtual machine shared with other work, and it stalls threads: during the idle
+run the bare `SCHED_FIFO` thread woke later than 500 µs {wake.get('over_500us', '?')} times (max
+{wake.get('max_us', 0) / 1e3:.1f} ms) and the hypervisor took {idle['steal_s'] * 1e3:.0f} ms of CPU time.
+The link's misses are of that kind, not slow answers: the emulator or the FRI thread woke a millisecond or
+more late (emulator overruns over its whole run {(idle['emulator'] or {}).get('overruns', 0):.0f}, measurements the FRI component
+found superseded by a newer one {idle['superseded']:.0f}), so the answer missed its cycle; one such answer
+puts the spread of the KRC's last 100 answer delays (its jitter) above 0.5 ms, which is quality BAD for
+the next 100 cycles. Between the stalls the answers come back quickly: the KRC's mean latency over 100
+cycles never exceeded {idle['worst']['latency_s'] * 1e6:.0f} µs. {busy_note} On a machine with a real-time kernel or isolated
+cores, the same benchmark is the test of the target.
+"""
+    return out
