@@ -30,7 +30,7 @@ $(STAMP_APT):
 $(STAMP_PY): python/pyproject.toml | $(STAMP_APT)
 	@test -x $(VPY) || $(PYTHON) -m venv $(VENV)
 	$(VPY) -m pip install -q --upgrade pip "setuptools>=64" wheel
-	$(VPY) -m pip install -q numpy pytest matplotlib "pybind11>=2.12"
+	$(VPY) -m pip install -q numpy pytest matplotlib hypothesis "pybind11>=2.12"
 	$(VPY) -m pip install -q --no-deps --no-build-isolation -e python
 	@touch $@
 
@@ -60,6 +60,10 @@ test-sanitize: setup
 demo: build
 	$(VPY) scripts/open_door.py --out out/demo
 	@echo "demo: see out/demo/forces_velocities.png, out/demo/summary.json and out/demo/log.csv"
+
+# Every benchmark (about 3 minutes); rewrites docs/benchmarks.md and docs/bench_scaling.png.
+bench: build
+	sh bench/run_all.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan

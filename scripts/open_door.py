@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -63,6 +64,15 @@ def parse(argv):
     for ok, opt, value, why in rules:
         if not ok:
             fail(PROG, f"{opt} {value:g}: {why}")
+    if not -2**31 <= a.seed < 2**31:
+        fail(PROG, f"--seed {a.seed}: must be within [{-2**31}, {2**31 - 1}] (the emulator's seed is a 32-bit integer)")
+    if a.out is not None:  # before the run, not after it: a run's results must have somewhere to go
+        try:
+            a.out.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            fail(PROG, f"--out {a.out}: cannot create the folder ({e.strerror})")
+        if not os.access(a.out, os.W_OK):
+            fail(PROG, f"--out {a.out}: the folder is not writable")
     return a
 
 
@@ -77,16 +87,22 @@ def main(argv=None) -> int:
     scene = DoorScene(hinge=a.hinge, door_width_m=a.door_width, obstacle_mass_kg=a.obstacle_mass,
                       blocked_at_deg=a.blocked_at)
     opts = RunOptions(scene=scene, params=params, max_time_s=a.max_time, realtime=a.realtime, seed=a.seed)
-    result = run_door_opening(opts, progress=lambda line: print(line, file=sys.stderr, flush=True))
+    # log.csv is written as the run goes, one whole line at a time (line-buffered): a run that dies or is
+    # killed leaves a log that is complete up to its last task period.
+    log = open(a.out / "log.csv", "w", buffering=1) if a.out else None
+    try:
+        if log:
+            log.write(",".join(LOG_COLUMNS) + "\n")
+        result = run_door_opening(opts, progress=lambda line: print(line, file=sys.stderr, flush=True),
+                                  on_row=(lambda row: log.write(",".join(f"{v:.6g}" for v in row) + "\n")) if log
+                                  else None)
+    finally:
+        if log:
+            log.close()
     s = result.summary
     s["params"] = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(a).items()}
     if a.out:
-        a.out.mkdir(parents=True, exist_ok=True)
         (a.out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
-        import numpy as np
-
-        np.savetxt(a.out / "log.csv", result.log, delimiter=",", header=",".join(LOG_COLUMNS), comments="",
-                   fmt="%.6g")
         from safedoor.plots import plot_forces_velocities
 
         plot_forces_velocities(result.log, result.events, a.out / "forces_velocities.png",

@@ -14,5 +14,6 @@ add_library(safedoor_fri STATIC
   udp_socket.cpp
   fri_component.cpp
   register.cpp
+  udp_fault_proxy.cpp register_fault_proxy.cpp
 )
 target_link_libraries(safedoor_fri PUBLIC safedoor_fri_codec safedoor_runtime)

@@ -12,6 +12,15 @@ namespace {
 // a silence of exactly timeout_s is a timeout.
 constexpr double kTimeTolerance_s = 1e-6;
 
+// No LWR4+ joint turns beyond +-170 degrees (A1, A3, A5, A7; +-120 the others): a measured or
+// commanded angle beyond +-pi is a corrupt datagram, not a pose, and must not reach the controllers.
+constexpr double kMaxPlausibleJoint_rad = 3.14159265358979323846;
+
+bool plausible_joints(const FriMeasurement& m) noexcept {
+  return m.msr_jnt_pos.cwiseAbs().maxCoeff() <= kMaxPlausibleJoint_rad &&
+         (m.cmd_jnt_pos + m.cmd_jnt_pos_fri_offset).cwiseAbs().maxCoeff() <= kMaxPlausibleJoint_rad;
+}
+
 const char* outcome_text(RemoteModeRequester::Outcome o) {
   switch (o) {
     case RemoteModeRequester::Outcome::None: return "none";
@@ -152,10 +161,11 @@ bool FRIComponent::drain() noexcept {
     ++status_.received;
     // n may exceed the buffer (MSG_TRUNC); the decoder refuses it on size before reading.
     const DecodeStatus d = decode_measurement(rx_bytes_.data(), static_cast<std::size_t>(n), rx_);
-    if (d != DecodeStatus::Ok) {
+    const bool absurd = d == DecodeStatus::Ok && !plausible_joints(rx_);
+    if (d != DecodeStatus::Ok || absurd) {
       ++status_.rejected;
       if (d == DecodeStatus::WrongDatagramId) ++status_.rejected_id;
-      else if (d == DecodeStatus::NonFiniteValue) ++status_.rejected_nonfinite;
+      else if (d == DecodeStatus::NonFiniteValue || absurd) ++status_.rejected_nonfinite;  // values no arm has
       else ++status_.rejected_size;
       continue;
     }

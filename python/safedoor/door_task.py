@@ -164,7 +164,18 @@ class _RealTime:
     def advance(self, dt: float) -> None:
         time.sleep(dt)
         if self.sim.poll() is not None:
-            raise RunError(f"the emulator process ended (status {self.sim.returncode}): {self.sim.stderr.read().strip()}")
+            raise RunError(self._emulator_ended())
+
+    def _emulator_ended(self) -> str:
+        # A real KRC that dies says nothing: the FRI timeout is what notices. Give it the time to, so that
+        # the error names what the controller saw first, then what the process said.
+        fri = self.d["FRI"]
+        deadline = time.monotonic() + float(fri.properties["timeout_s"]) + 1.0
+        while fri.state == "Running" and time.monotonic() < deadline:
+            time.sleep(0.005)
+        lines = (self.sim.stderr.read() if self.sim.stderr else "").strip().splitlines()
+        what = f"the emulator process ended (status {self.sim.returncode})" + (f": {lines[-1]}" if lines else "")
+        return f"FRI is in {fri.state}: {fri.message}; {what}" if fri.state != "Running" else what
 
     def now(self) -> float:
         return time.monotonic() - self.t0
@@ -207,9 +218,14 @@ def _wait_for_command_mode(link, d: Deployment, timeout_s: float = 3.0) -> None:
     raise RunError(f"the KRC did not enter command mode within {timeout_s} s (FRI quality {q})")
 
 
-def run_door_opening(opts: RunOptions, progress: Callable[[str], None] | None = None) -> RunResult:
-    """Open the door once; returns the summary (the fields of the command-line contract), the log and events."""
+def run_door_opening(opts: RunOptions, progress: Callable[[str], None] | None = None,
+                     on_row: Callable[[list[float]], None] | None = None) -> RunResult:
+    """Open the door once; returns the summary (the fields of the command-line contract), the log and events.
+
+    ``on_row`` gets each log row (LOG_COLUMNS) as it is taken, so that a log can be written as the run goes."""
     p = opts.params.validate()
+    if opts.faults is not None and opts.realtime:
+        raise ValueError("RunOptions.faults: the fault proxy is in lockstep runs only (deployment/door_sim_faults.xml)")
     wall0 = time.monotonic()
     link = _Lockstep(opts) if not opts.realtime else _RealTime(opts, port=_free_udp_port())
     d = link.d
@@ -273,6 +289,8 @@ def run_door_opening(opts: RunOptions, progress: Callable[[str], None] | None = 
                     cmd_port.write(cartesian_command_vector(command))
                 speeds.append(float(twist[2]))
                 rows.append([t, link.door_angle_deg(), *wrench[:3], *twist[:3], cmd_vz, float(predicate)])
+                if on_row:
+                    on_row(rows[-1])
                 st = _fri_status(d)
                 if st:
                     min_quality = min(min_quality, int(st["quality"]))

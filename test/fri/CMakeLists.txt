@@ -4,3 +4,5 @@ safedoor_add_gtest(test_fri_codec
   LIBS safedoor_fri_codec)
 # FRIComponent against a fake KRC on loopback UDP.
 safedoor_add_gtest(test_fri_component SOURCES test_fri_component.cpp LIBS safedoor_fri safedoor_heap_counter)
+# UdpFaultProxy (fault injection) between a fake KRC and a fake remote.
+safedoor_add_gtest(test_udp_fault_proxy SOURCES test_udp_fault_proxy.cpp LIBS safedoor_fri safedoor_heap_counter)
