@@ -27,7 +27,7 @@ $(STAMP_APT):
 	fi
 	@mkdir -p $(VENV) && touch $@
 
-$(STAMP_PY): python/pyproject.toml | $(STAMP_APT)
+$(STAMP_PY): python/pyproject.toml Makefile | $(STAMP_APT)
 	@test -x $(VPY) || $(PYTHON) -m venv $(VENV)
 	$(VPY) -m pip install -q --upgrade pip "setuptools>=64" wheel
 	$(VPY) -m pip install -q numpy pytest matplotlib hypothesis "pybind11>=2.12"

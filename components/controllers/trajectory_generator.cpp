@@ -48,7 +48,8 @@ void TrajectoryGenerator::accept(const CartesianCommand& c) noexcept {
 
 void TrajectoryGenerator::cycle(bool hold) noexcept {
   Eigen::Isometry3d flange;
-  if (flange_in_.read(flange) == FlowStatus::NoData) return;  // (6) and (9) need a measured pose
+  const FlowStatus measured_status = flange_in_.read(flange);
+  if (measured_status == FlowStatus::NoData) return;  // (6) and (9) need a measured pose
 
   CartesianCommand incoming;
   if (!hold && command_in_.read(incoming) == FlowStatus::NewData) {
@@ -77,7 +78,10 @@ void TrajectoryGenerator::cycle(bool hold) noexcept {
   // 1e-9 s absorbs the rounding of nanosecond clocks at exactly watchdog_s.
   const bool tripped = have_command_ && time_s() - command_time_s_ > watchdog_s_ + 1e-9;
   setpoint_.velocity_zeroed_by_watchdog = tripped;
-  const Vector6 velocity = (have_command_ && !tripped && !hold) ? command_.velocity : Vector6::Zero();
+  // (8) advances D by one Δι per measurement: a cycle without a new one (a refused or duplicate datagram
+  // woke the FRI component) must not move D.
+  const bool fresh = measured_status == FlowStatus::NewData;
+  const Vector6 velocity = (fresh && have_command_ && !tripped && !hold) ? command_.velocity : Vector6::Zero();
 
   if (compliant_follow_measured_ || !have_command_)
     setpoint_.desired = follow_compliant(setpoint_.desired, measured, setpoint_.stiffness);

@@ -54,7 +54,9 @@ bool Diagnostics::startHook() {
 }
 
 void Diagnostics::raise(Level level, const char* fmt, ...) noexcept {
-  if (level < level_) return;  // keep the worst finding of this period
+  // The first finding of the worst level of this period is the message (a later one of the same
+  // level, such as an overrun, does not hide it).
+  if (level < level_ || (level == level_ && level_ != Level::Ok)) return;
   level_ = level;
   char text[200];
   va_list args;

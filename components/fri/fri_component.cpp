@@ -136,6 +136,7 @@ void FRIComponent::updateHook() {
     run_slaves();
     answer(true);
   } else {
+    skip_slaves();  // nothing new: the controllers must not integrate or command on a refused datagram
     check_timeout();
   }
   status_.handshake = static_cast<std::uint8_t>(requester_.outcome());
@@ -147,6 +148,8 @@ void FRIComponent::errorHook() {
     last_valid_s_ = time_s();
     publish();
     answer(false);
+  } else {
+    skip_slaves();
   }
   status_.handshake = static_cast<std::uint8_t>(requester_.outcome());
   fri_status_.write(status_);

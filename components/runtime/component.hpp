@@ -101,6 +101,9 @@ class Component {
   bool fail(const std::string& why);
   // Runs this component's slave activities now (at most once per cycle); see SlaveActivity.
   void run_slaves() noexcept;
+  // Keeps the slaves from running this cycle: a master with nothing new for them (an FRI wake-up
+  // without a valid measurement) says so, instead of the runtime running them after updateHook.
+  void skip_slaves() noexcept { slaves_ran_ = true; }
 
   template <typename T>
   Property<T>& add_property(const std::string& name, T& ref, const std::string& description,

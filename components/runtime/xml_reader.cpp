@@ -45,14 +45,19 @@ class Reader {
   Reader(DeploymentSpec& spec, std::vector<Problem>& problems) : spec_(spec), problems_(problems) {}
 
   void read_file(const std::string& path, const SourceLocation* included_from) {
-    std::string canonical = fs::weakly_canonical(fs::path(path)).string();
+    // error_code overloads: a path the filesystem refuses (too long, no permission) is a problem, not a throw.
+    std::error_code ec;
+    std::string canonical = fs::weakly_canonical(fs::path(path), ec).string();
+    if (ec) canonical = path;
     if (open_.count(canonical)) {
       problem(*included_from, "include cycle: " + path + " includes itself, directly or through other files");
       return;
     }
-    if (!fs::exists(path)) {
-      if (included_from) problem(*included_from, "include file not found: " + path);
-      else problems_.push_back({{path, 0, ""}, "deployment file not found"});
+    bool exists = fs::is_regular_file(path, ec);
+    if (!exists) {
+      std::string why = ec ? " (" + ec.message() + ")" : "";
+      if (included_from) problem(*included_from, "include file not found: " + path + why);
+      else problems_.push_back({{path, 0, ""}, "deployment file not found" + why});
       return;
     }
     tinyxml2::XMLDocument doc;

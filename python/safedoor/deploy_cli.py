@@ -1,6 +1,7 @@
 """safedoor-deploy: run a deployment file, in real time (default) or lockstep, or list component types."""
 from __future__ import annotations
 
+import math
 import signal
 import sys
 import time
@@ -37,8 +38,6 @@ def _summary(d, wall_s: float) -> int:
 
 def _final_state(d) -> dict:
     """Every component's state and every output port's last sample (NaN as null), for --final-json."""
-    import math
-
     import numpy as np
 
     def plain(v):
@@ -76,8 +75,8 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if not args.file:
         fail(PROG, "a deployment file is required (or --list)")
-    if args.duration is not None and not args.duration > 0:
-        fail(PROG, f"--duration {args.duration}: must be > 0")
+    if args.duration is not None and not (args.duration > 0 and math.isfinite(args.duration)):
+        fail(PROG, f"--duration {args.duration}: must be a finite number > 0")
     if args.lockstep and args.duration is None:
         fail(PROG, "--lockstep needs --duration S")
     overrides = dict(_parse_set(s) for s in args.set)

@@ -139,8 +139,13 @@ PYBIND11_MODULE(_core, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const DeploymentError& e) {
+      // A problem may quote bytes of a file that is not UTF-8: decode with replacement, never fail here.
+      py::list problems;
+      for (const auto& text : e.problems())
+        problems.append(py::reinterpret_steal<py::object>(
+            PyUnicode_DecodeUTF8(text.data(), static_cast<Py_ssize_t>(text.size()), "replace")));
       py::object cls = py::module_::import("safedoor.errors").attr("DeploymentError");
-      PyErr_SetObject(cls.ptr(), cls(e.problems()).ptr());
+      PyErr_SetObject(cls.ptr(), cls(problems).ptr());
     }
   });
 

@@ -56,7 +56,8 @@ def test_bad_options_give_one_line_and_status_2(sample):
     cases = [
         (["--bogus"], "unrecognized arguments: --bogus"),
         ([sample, "--lockstep"], "--lockstep needs --duration S"),
-        ([sample, "--duration", "-1"], "--duration -1.0: must be > 0"),
+        ([sample, "--duration", "-1"], "--duration -1.0: must be a finite number > 0"),
+        ([sample, "--lockstep", "--duration", "inf"], "--duration inf: must be a finite number > 0"),
         ([sample, "--duration", "soon"], "argument --duration: invalid float value: 'soon'"),
         ([sample, "--set", "step=1"], "--set step=1: expected Instance.property=value"),
         ([], "a deployment file is required"),

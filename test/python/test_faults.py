@@ -428,10 +428,6 @@ def test_malformed_datagrams_are_refused_counted_and_never_reach_the_krc():
     assert sim["state"] == COMMAND
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "each wake-up of FRIComponent without a valid measurement still runs its slaves (Component::update runs "
-    "them when updateHook did not), and TrajectoryGenerator integrates (8) on every run, so refused datagrams "
-    "advance D; a flood of 100 per ms triples the tool speed. Fix in the runtime or TrajectoryGenerator."))
 def test_malformed_datagrams_leave_the_torque_command_unchanged():
     clean, *_ = _run_with_injection(False)
     injected, *_ = _run_with_injection(True)
@@ -477,7 +473,7 @@ def test_mutated_deployment_files_load_or_are_refused_naming_file_and_line(deplo
         original = (DEPLOYMENT / name).read_bytes()
         text = original.decode()
         kind = data.draw(st.sampled_from(["flip", "truncate", "value", "line"]), label="mutation")
-        if kind == "flip":  # ASCII bytes: a file that is not UTF-8 is the strict-xfail test below
+        if kind == "flip":  # ASCII bytes: a file that is not UTF-8 has its own test below
             b = bytearray(original)
             for _ in range(data.draw(st.integers(1, 4))):
                 b[data.draw(st.integers(0, len(b) - 1))] = data.draw(st.integers(0, 127))
@@ -508,18 +504,12 @@ def test_mutated_deployment_files_load_or_are_refused_naming_file_and_line(deplo
     fuzz()
 
 
-@pytest.mark.xfail(strict=True, raises=UnicodeDecodeError, reason=(
-    "a problem message quoting a non-UTF-8 byte of the file fails to become a Python str "
-    "(python/src/module.cpp, DeploymentError's problems) and escapes as UnicodeDecodeError"))
 def test_a_deployment_file_that_is_not_utf8_is_refused_naming_file_and_line(tmp_path):
     bad = tmp_path / "latin1.xml"
     bad.write_bytes((DEPLOYMENT / "sample_counter.xml").read_bytes().replace(b'type="Counter"', b'type="Count\xe9r"', 1))
     _load_contract(bad)
 
 
-@pytest.mark.xfail(strict=True, raises=RuntimeError, reason=(
-    "std::filesystem throws 'File name too long' for such an Include and the deployer lets it through "
-    "as RuntimeError instead of a problem naming file and line"))
 def test_an_include_with_an_overlong_name_is_refused_naming_file_and_line(tmp_path):
     bad = tmp_path / "long_include.xml"
     bad.write_text('<?xml version="1.0"?>\n<properties>\n  <simple name="Include" type="string"><value>'
@@ -558,8 +548,8 @@ RUN = ["--lockstep", "--duration", "0.01"]
     (["--set", "FaultProxy.corrupt_mode=scramble", *RUN], "'scramble' is not one of 'flip', 'nan', 'mixed'"),
     (["--set", "=1", *RUN], "--set =1: expected Instance.property=value"),
     (["--set", "FRI.=1", *RUN], "--set FRI.=1: expected Instance.property=value"),
-    (["--duration", "nan"], "--duration nan: must be > 0"),
-    (["--duration", "0"], "--duration 0.0: must be > 0"),
+    (["--duration", "nan"], "--duration nan: must be a finite number > 0"),
+    (["--duration", "0"], "--duration 0.0: must be a finite number > 0"),
     (["--lockstep"], "--lockstep needs --duration S"),
     (["--bogus"], "unrecognized arguments: --bogus"),
 ])
