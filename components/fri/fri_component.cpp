@@ -21,6 +21,16 @@ bool plausible_joints(const FriMeasurement& m) noexcept {
          (m.cmd_jnt_pos + m.cmd_jnt_pos_fri_offset).cwiseAbs().maxCoeff() <= kMaxPlausibleJoint_rad;
 }
 
+// FRI 1.0 has no checksum: a flipped bit that leaves a joint angle finite and in range may still move it
+// further in one cycle than any arm moves, and such a measurement is refused rather than turned into a
+// spring force. The bound is generous (0.05 rad per cycle is 50 rad/s, over ten times the LWR4+'s
+// fastest joint), so that a fast but real motion, or the emulator's stiff position steps, always pass.
+constexpr double kMaxJointStepPerCycle_rad = 0.05;
+
+bool reachable(const JointVector& from, const FriMeasurement& m, int steps) noexcept {
+  return (m.msr_jnt_pos - from).cwiseAbs().maxCoeff() <= kMaxJointStepPerCycle_rad * steps;
+}
+
 const char* outcome_text(RemoteModeRequester::Outcome o) {
   switch (o) {
     case RemoteModeRequester::Outcome::None: return "none";
@@ -119,6 +129,7 @@ bool FRIComponent::startHook() {
   seq_.reset();  // the KRC's counter ran on meanwhile, maybe past half its range
   has_reference_ = false;
   has_previous_ = false;
+  has_accepted_ = false;
   velocity_.setZero();
   return true;
 }
@@ -181,6 +192,13 @@ bool FRIComponent::drain() noexcept {
       ++status_.duplicate;
       continue;
     }
+    if (has_accepted_ && !reachable(accepted_pos_, rx_, r.kind == SeqClass::Gap ? r.missed + 1 : 1)) {
+      ++status_.rejected;
+      ++status_.rejected_nonfinite;  // values no arm has: a joint jumped further than it can move
+      continue;
+    }
+    accepted_pos_ = rx_.msr_jnt_pos;
+    has_accepted_ = true;
     status_.missed += r.missed;
     if (got) ++status_.superseded;
     msr_ = rx_;
@@ -190,6 +208,7 @@ bool FRIComponent::drain() noexcept {
   if (seq_.resyncs() != resyncs_before) {
     status_.resyncs += seq_.resyncs() - resyncs_before;
     has_previous_ = false;  // the counter restarted: sequence steps say nothing about time
+    has_accepted_ = false;
   }
   return got;
 }

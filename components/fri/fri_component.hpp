@@ -99,6 +99,8 @@ class FRIComponent : public Component {
 
   // Velocity by differentiation.
   bool has_previous_ = false;
+  bool has_accepted_ = false;             // accepted_pos_ holds the last accepted measurement's joints
+  JointVector accepted_pos_ = JointVector::Zero();
   std::uint16_t previous_seq_ = 0;
   double previous_timestamp_ = 0.0;
   JointVector previous_pos_ = JointVector::Zero();

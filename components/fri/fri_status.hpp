@@ -16,7 +16,8 @@
 //   13 rejected            refused by the decoder, total of the next three
 //   14 rejected_size       wrong length or packetSize field
 //   15 rejected_id         wrong datagramId
-//   16 rejected_nonfinite  a NaN or infinite float
+//   16 rejected_nonfinite  a NaN or infinite float, or implausible joints (beyond +-pi, or a jump
+//                          further than the joint speed limits allow since the last accepted one)
 //   17 stale               older sendSeqCount than the last one accepted (dropped)
 //   18 duplicate           same sendSeqCount as the last one accepted (dropped)
 //   19 superseded          valid and in order, but a newer one waited in the same cycle (unanswered)

@@ -78,6 +78,7 @@ class LWRSim : public Component {
   bool configure_physics();
   bool configure_link();
   bool drain() noexcept;  // true: the measurement in flight was answered in time
+  bool plausible_torque(const JointVector& tau) const noexcept;  // within the limits, no jump
   double receive_time_s() const noexcept;
   void on_transition(fri::KrcTransition t) noexcept;
   void hold_here() noexcept;

@@ -69,6 +69,12 @@ double LWRSim::receive_time_s() const noexcept {
   return clock_s(CLOCK_MONOTONIC);
 }
 
+bool LWRSim::plausible_torque(const JointVector& tau) const noexcept {
+  if ((tau.cwiseAbs().array() > torque_limits_.array()).any()) return false;
+  if (!have_command_ || !(cmd_.cmd_flags & fri::kFlagJntTrq)) return true;
+  return ((tau - cmd_.add_jnt_trq).cwiseAbs().array() <= 0.25 * torque_limits_.array()).all();
+}
+
 bool LWRSim::drain() noexcept {
   bool fresh = false;
   for (int i = 0; i < kMaxDatagramsPerCycle; ++i) {
@@ -87,6 +93,13 @@ bool LWRSim::drain() noexcept {
     if (rx_from_.sa.sin_port != remote_.sa.sin_port ||
         (remote_.sa.sin_addr.s_addr != INADDR_ANY && rx_from_.sa.sin_addr.s_addr != remote_.sa.sin_addr.s_addr)) {
       ++status_.foreign;
+      continue;
+    }
+    // FRI 1.0 has no checksum: an extra torque beyond the drives' limits, or one that jumps by more than
+    // a quarter of a limit in one cycle, is no controller's output but a corrupt datagram. Refused.
+    if ((rx_cmd_.cmd_flags & fri::kFlagJntTrq) && !plausible_torque(rx_cmd_.add_jnt_trq)) {
+      ++status_.rejected;
+      ++status_.rejected_nonfinite;
       continue;
     }
     const double t_rx = real_time() ? receive_time_s() : last_sent_s_;

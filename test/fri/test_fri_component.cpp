@@ -248,6 +248,37 @@ TEST_F(FriComponentTest, ANonFiniteInputIsNotSentAndStopsCommanding) {
   EXPECT_EQ(fri.status().nonfinite_inputs, 1u);
 }
 
+// A measurement whose joints jump further in one cycle than any arm moves (a bit flipped on the way,
+// FRI 1.0 has no checksum) is refused and counted, and not answered.
+TEST(FriComponentValidation, AJointJumpNoArmCanMakeIsRefused) {
+  FRIComponent fri("FRI");
+  ASSERT_TRUE(fri.set_property("local_port", Value(int64_t{0})));
+  Activity a(fri, ActivitySpec::event_driven(0.1));
+  ASSERT_TRUE(fri.configure());
+  ASSERT_TRUE(fri.start());
+  FakeKrc krc;
+  krc.aim_at(fri.bound_port());
+  std::string err;
+  auto cycle = [&](double t) {
+    krc.send();
+    wait_readable(fri.event_fds().at(0), 1000);
+    a.step(static_cast<int64_t>(t * 1e9));
+  };
+  cycle(0.000);
+  FriCommand c;
+  ASSERT_TRUE(krc.receive(c));
+  krc.msr.msr_jnt_pos[3] += 0.3;  // 300 rad/s
+  cycle(0.001);
+  EXPECT_FALSE(krc.receive(c));
+  krc.msr.msr_jnt_pos[3] -= 0.29;  // back near the last accepted pose: a real motion
+  cycle(0.002);
+  EXPECT_TRUE(krc.receive(c));
+  HostMatrix m;
+  FlowStatus fs;
+  ASSERT_TRUE(fri.port("friStatus")->host_read(m, fs, err)) << err;
+  EXPECT_EQ(m(16), 1.0);  // rejected_nonfinite: values no arm has
+}
+
 TEST(FriComponentSlaves, TheControllersRunBetweenPublishingAndAnsweringTheSameMeasurement) {
   FRIComponent fri("FRI");
   DoublingController ctrl("impedance");
@@ -269,13 +300,13 @@ TEST(FriComponentSlaves, TheControllersRunBetweenPublishingAndAnsweringTheSameMe
   krc.aim_at(fri.bound_port());
   krc.msr.intf.state = FriState::Command;
   for (int i = 0; i < 5; ++i) {
-    krc.msr.msr_jnt_pos = ramp(0.25 * i, 0.125);
+    krc.msr.msr_jnt_pos = ramp(0.0078125 * i, 0.00390625);  // exact in float32; a motion an arm can make
     krc.send();
     wait_readable(fri.event_fds().at(0), 1000);
     ASSERT_TRUE(ex.step(0.001, err)) << err;
     FriCommand c;
     ASSERT_TRUE(krc.receive(c));
-    EXPECT_EQ(c.add_jnt_trq, 2.0 * ramp(0.25 * i, 0.125)) << "cycle " << i;
+    EXPECT_EQ(c.add_jnt_trq, 2.0 * ramp(0.0078125 * i, 0.00390625)) << "cycle " << i;
   }
   EXPECT_EQ(ctrl.runs, 5);
 }

@@ -168,12 +168,28 @@ TEST(LwrSimDynamics, PositionModeTracksTheCommandedJoints) {
 // Saturation at the LWR4+ limits, counted.
 TEST(LwrSimDynamics, TorquesSaturateAtTheLwrLimits) {
   Rig rig;
-  rig.command(JointVector::Zero(), JointVector::Zero(), JointVector::Constant(500.0));
+  // Each extra torque within its drive's limit; with gravity compensation on top some joints exceed it.
+  rig.command(JointVector::Zero(), JointVector::Zero(), lwr_torque_limits());
   ASSERT_TRUE(rig.enter_command_mode());
   rig.step(0.002);
   const JointVector trq = rig.read<JointVector>("msrJntTrq");
   for (int i = 0; i < 7; ++i) EXPECT_LE(std::abs(trq[i]), lwr_torque_limits()[i] + 1e-3) << i;
   EXPECT_GT(rig.sim().status().torque_saturations, 0u);
+}
+
+// An extra torque beyond the drives' limits, or jumping by more than a quarter of a limit in a cycle,
+// is a corrupt command (FRI 1.0 has no checksum): refused and counted, the last valid one stays.
+TEST(LwrSimDynamics, ImplausibleTorqueCommandsAreRefused) {
+  Rig rig;
+  rig.command(JointVector::Zero(), JointVector::Zero(), JointVector::Zero());
+  ASSERT_TRUE(rig.enter_command_mode());
+  const uint64_t before = rig.sim().status().rejected_nonfinite;
+  JointVector tau = JointVector::Zero();
+  tau[0] = 300.0;  // beyond A1's 176 Nm
+  rig.command(JointVector::Zero(), JointVector::Zero(), tau);
+  rig.step(0.005);
+  EXPECT_GT(rig.sim().status().rejected_nonfinite, before);
+  EXPECT_LT(std::abs(rig.read<JointVector>("msrJntTrq")[0] - rig.read<JointVector>("gravity")[0]), 1.0);
 }
 
 }  // namespace

@@ -123,10 +123,6 @@ def test_nan_corrupted_datagrams_are_refused_by_both_ends_one_for_one():
     assert sim["state"] == COMMAND
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FRI 1.0 carries no checksum of its own: a byte flip that leaves every float finite and every joint "
-    "plausible is accepted by both ends, and the KRC applies a corrupted command's torque for a cycle "
-    "(on a real network the UDP checksum catches random flips; memory or a middlebox would not)"))
 def test_byte_flipped_datagrams_never_push_the_door_harder_than_f_limit():
     link = _Lockstep(RunOptions(scene=NO_BOX, faults={"corrupt_rate": 0.01, "corrupt_mode": "flip", "seed": 3}))
     d = link.d
