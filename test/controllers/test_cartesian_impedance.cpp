@@ -136,6 +136,24 @@ TEST(CartesianImpedance, DampingOpposesTheMeasuredVelocityOfTheTool) {
   EXPECT_NEAR((r.torque.get() - r.kin.jacobian(q + dq).transpose() * f0).norm(), 0.0, 1e-3);
 }
 
+// (11) over the time that really passed: a measurement that comes 2 ms after the last one (one lost)
+// spans twice the motion, and the velocity must not read twice as fast.
+TEST(CartesianImpedance, VelocityUsesTheTimeBetweenMeasurements) {
+  Rig r;
+  configure_and_start(r.ci);
+  Vector7 q = some_q();
+  r.setpoint.write(r.pull(q, Vector3d::Zero()));
+  r.q.write(q);
+  r.clock.step();
+  r.clock.step();  // a cycle without a new measurement
+  const Jacobian j_tcp = kinematics::LwrKinematics(urdf_path(), "tcp").jacobian(q);
+  Vector6 dx = Vector6::Zero();
+  dx.head<3>() = r.tool_at(q).linear().col(2) * 0.08e-3;  // 0.08 mm in 2 ms: 0.04 m/s
+  r.q.write(q + j_tcp.completeOrthogonalDecomposition().solve(dx));
+  r.clock.step();
+  EXPECT_NEAR(r.tool_twist.get()[2], 0.04, 2e-4);
+}
+
 TEST(CartesianImpedance, ToolWrenchIsTheForceTheToolExerts) {
   Rig r;
   configure_and_start(r.ci);
