@@ -208,19 +208,29 @@ const Operation* Component::operation(const std::string& name) const {
   return nullptr;
 }
 
-Result Component::set_property(const std::string& name, const Value& v) {
+// The property `name` if it may be set now, else nullptr with the reason in `why`.
+PropertyBase* Component::settable_property(const std::string& name, Result& why) const {
   PropertyBase* p = property(name);
-  if (!p) return Result::failure(name_ + " has no property '" + name + "'");
-  if (is_running()) return Result::failure(name_ + "." + name + ": cannot set a property while " + name_ + " runs; stop it first");
+  if (!p) why = Result::failure(name_ + " has no property '" + name + "'");
+  else if (is_running())
+    why = Result::failure(name_ + "." + name + ": cannot set a property while " + name_ + " runs; stop it first");
+  else return p;
+  return nullptr;
+}
+
+Result Component::set_property(const std::string& name, const Value& v) {
+  Result r;
+  PropertyBase* p = settable_property(name, r);
+  if (!p) return r;
   std::string err = p->set(v);
   if (!err.empty()) return Result::failure(name_ + "." + name + ": " + err);
   return Result::success();
 }
 
 Result Component::set_property_text(const std::string& name, const std::string& text) {
-  PropertyBase* p = property(name);
-  if (!p) return Result::failure(name_ + " has no property '" + name + "'");
-  if (is_running()) return Result::failure(name_ + "." + name + ": cannot set a property while " + name_ + " runs; stop it first");
+  Result r;
+  PropertyBase* p = settable_property(name, r);
+  if (!p) return r;
   std::string err = p->set_text(text);
   if (!err.empty()) return Result::failure(name_ + "." + name + ": " + err);
   return Result::success();

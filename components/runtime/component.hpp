@@ -129,6 +129,7 @@ class Component {
   void set_name(std::string n) { name_ = std::move(n); }
   void set_peers(std::vector<const Component*> p) { peers_ = std::move(p); }
   void add_property_base(std::unique_ptr<PropertyBase> p);
+  PropertyBase* settable_property(const std::string& name, Result& why) const;
   void set_message(const char* text) noexcept;
   Result enter(TaskState from_ok1, TaskState from_ok2, TaskState to, const char* verb, bool (Component::*hook)());
   bool run_hook(bool (Component::*hook)(), std::string& why);

@@ -16,6 +16,13 @@ FRI_STATUS_FIELDS = (
     "superseded missed resyncs answered send_failures timeouts nonfinite_inputs handshake commanding"
 ).split()
 
+# components/diagnostics/diagnostics_record.hpp, SAFEDOOR_DIAGNOSTICS_FIELDS (Diagnostics.field_names())
+DIAGNOSTICS_FIELDS = (
+    "level fri_state fri_quality min_quality answer_rate latency_s jitter_s miss_rate miss_counter "
+    "rejected_packets force_z_n peak_force_z_n peak_force_n speed_z_mps peak_speed_z_mps peak_speed_mps "
+    "saturated_cycles watchdog_tripped components_in_error overruns wrench_samples"
+).split()
+
 FRI_STATES = {0: "OFF", 1: "MONITOR", 2: "COMMAND"}
 FRI_QUALITIES = {0: "UNACCEPTABLE", 1: "BAD", 2: "OK", 3: "PERFECT"}
 

@@ -1,7 +1,7 @@
 """One door opening: the strategy (15)-(18) driving the controller of the paper against the emulator.
 
-Lockstep (default): one process, deployment/door_sim.xml, simulated time stepped 1 ms at a time, the
-strategy every task period; deterministic. Real time: the emulator in a second process
+Lockstep (default): one process, deployment/door_sim.xml, simulated time stepped one task period at a
+time (Diagnostics sees every 1 ms sample in between); deterministic. Real time: the emulator in a second process
 (deployment/lwr_sim.xml through safedoor-deploy), the controller (deployment/lwr_controller.xml) on
 real threads here, the strategy on the wall clock, FRI over UDP on loopback.
 """
@@ -12,13 +12,13 @@ import os
 import subprocess
 import sys
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from safedoor.commands import FRI_QUALITIES, FRI_STATUS_FIELDS, cartesian_command_vector, named
+from safedoor.commands import DIAGNOSTICS_FIELDS, FRI_QUALITIES, FRI_STATUS_FIELDS, cartesian_command_vector, named
 from safedoor.runtime import Deployment
 from safedoor.strategy import DoorOpeningStrategy, StrategyParams
 from safedoor.tool import tool_frame
@@ -77,6 +77,11 @@ class RunError(RuntimeError):
 def _fri_status(d: Deployment) -> dict:
     v = d["FRI"].ports["friStatus"].read()
     return named(v, FRI_STATUS_FIELDS) if v is not None else {}
+
+
+def _diagnostics(d: Deployment) -> dict:
+    v = d["Diagnostics"].ports["record"].read()
+    return named(v, DIAGNOSTICS_FIELDS) if v is not None else {}
 
 
 _BOTH_DIRECTIONS = ("drop_rate", "corrupt_rate", "delay_rate", "reorder_rate", "duplicate_rate")
@@ -243,73 +248,69 @@ def run_door_opening(opts: RunOptions, progress: Callable[[str], None] | None = 
         twist_port = d["CartesianImpedance"].ports["toolTwist"]
         t_start = link.now()
         dt = p.period_s  # Diagnostics sees every 1 ms sample (peak_force_z_1ms_n); the task needs one a period
-        steps_per_task = max(1, round(p.period_s / dt))
         stall_since, stopped_at, k = None, None, 0
-        cmd_vz = 0.0
         predicate = False
         while True:
             t = link.now() - t_start
-            if k % steps_per_task == 0:
-                wrench = wrench_port.read()
-                twist = twist_port.read()
-                pose = pose_port.read()
-                if wrench is None or pose is None:
-                    raise RunError("the controller published no tool pose or wrench")
-                fz = float(wrench[2])
-                if t < opts.settle_s:
-                    command = strategy.hold()
-                elif stopped_at is None:
-                    r = strategy.step(t, pose, fz)
-                    command, predicate = r.command, r.predicate
-                    if events["a"] is None:
-                        events["a"] = t
-                    if r.predicate:
-                        stopped_at, stop_reason = t, r.reason
-                        detail = ("door past 90 degrees (N0 . N <= 0)" if r.reason == "angle"
-                                  else f"F_z {fz:.1f} N reached F_l {p.f_limit_n} N")
-                        events["c"] = t
-                    peak_fz_task = max(peak_fz_task, fz)
-                    if events["b"] is None and fz > p.f_brake_n:
-                        events["b"] = t
-                    moving_speeds.append(float(twist[2]))
-                    # (18) against an immovable obstacle approaches F_l only exponentially: detect the stall.
-                    if command.velocity[2] < opts.stall_fraction * p.v_max_mps:
-                        stall_since = t if stall_since is None else stall_since
-                        if t - stall_since >= opts.stall_s and stopped_at is None:
-                            stopped_at, stop_reason, events["c"] = t, "force", t
-                            detail = (f"stalled: commanded speed below {opts.stall_fraction:.0%} of v_max for "
-                                      f"{opts.stall_s} s with F_z {fz:.1f} N ({fz / p.f_limit_n:.0%} of F_l)")
-                    else:
-                        stall_since = None
+            wrench = wrench_port.read()
+            twist = twist_port.read()
+            pose = pose_port.read()
+            if wrench is None or pose is None:
+                raise RunError("the controller published no tool pose or wrench")
+            fz = float(wrench[2])
+            if t < opts.settle_s:
+                command = strategy.hold()
+            elif stopped_at is None:
+                r = strategy.step(t, pose, fz)
+                command, predicate = r.command, r.predicate
+                if events["a"] is None:
+                    events["a"] = t
+                if r.predicate:
+                    stopped_at, stop_reason = t, r.reason
+                    detail = ("door past 90 degrees (N0 . N <= 0)" if r.reason == "angle"
+                              else f"F_z {fz:.1f} N reached F_l {p.f_limit_n} N")
+                    events["c"] = t
+                peak_fz_task = max(peak_fz_task, fz)
+                if events["b"] is None and fz > p.f_brake_n:
+                    events["b"] = t
+                moving_speeds.append(float(twist[2]))
+                # (18) against an immovable obstacle approaches F_l only exponentially: detect the stall.
+                if command.velocity[2] < opts.stall_fraction * p.v_max_mps:
+                    stall_since = t if stall_since is None else stall_since
+                    if t - stall_since >= opts.stall_s and stopped_at is None:
+                        stopped_at, stop_reason, events["c"] = t, "force", t
+                        detail = (f"stalled: commanded speed below {opts.stall_fraction:.0%} of v_max for "
+                                  f"{opts.stall_s} s with F_z {fz:.1f} N ({fz / p.f_limit_n:.0%} of F_l)")
                 else:
-                    command = strategy.hold()
-                cmd_vz = float(command.velocity[2])
-                crashed = opts.stall_task_after_s is not None and t >= opts.stall_task_after_s
-                if not crashed:
-                    cmd_port.write(cartesian_command_vector(command))
-                speeds.append(float(twist[2]))
-                rows.append([t, link.door_angle_deg(), *wrench[:3], *twist[:3], cmd_vz, float(predicate)])
-                if on_row:
-                    on_row(rows[-1])
-                st = _fri_status(d)
-                if st:
-                    min_quality = min(min_quality, int(st["quality"]))
-                diag = d["Diagnostics"].ports["record"].read()
-                if diag is not None and diag[0] >= 2:
-                    stop_reason, detail = "error", d["Diagnostics"].call("message")
-                    break
-                if progress and k % (steps_per_task * 50) == 0:
-                    progress(f"t {t:6.2f} s  door {rows[-1][1]:6.1f} deg  F_z {fz:6.2f} N  v_z {cmd_vz:.4f} m/s")
-                if stopped_at is not None and t - stopped_at >= opts.hold_after_s:
-                    break
-                if t >= opts.max_time_s:
-                    break
+                    stall_since = None
+            else:
+                command = strategy.hold()
+            cmd_vz = float(command.velocity[2])
+            crashed = opts.stall_task_after_s is not None and t >= opts.stall_task_after_s
+            if not crashed:
+                cmd_port.write(cartesian_command_vector(command))
+            speeds.append(float(twist[2]))
+            rows.append([t, link.door_angle_deg(), *wrench[:3], *twist[:3], cmd_vz, float(predicate)])
+            if on_row:
+                on_row(rows[-1])
+            st = _fri_status(d)
+            if st:
+                min_quality = min(min_quality, int(st["quality"]))
+            if _diagnostics(d).get("level", 0) >= 2:
+                stop_reason, detail = "error", d["Diagnostics"].call("message")
+                break
+            if progress and k % 50 == 0:
+                progress(f"t {t:6.2f} s  door {rows[-1][1]:6.1f} deg  F_z {fz:6.2f} N  v_z {cmd_vz:.4f} m/s")
+            if stopped_at is not None and t - stopped_at >= opts.hold_after_s:
+                break
+            if t >= opts.max_time_s:
+                break
             link.advance(dt)
             k += 1
     except RunError as e:
         stop_reason, detail = "error", str(e)
     finally:
-        diag = d["Diagnostics"].ports["record"].read()
+        diag = _diagnostics(d)
         fri = _fri_status(d)
         final_angle = link.door_angle_deg()
         duration = link.now() - (t_start if "t_start" in locals() else 0.0)
@@ -324,7 +325,7 @@ def run_door_opening(opts: RunOptions, progress: Callable[[str], None] | None = 
         "door_angle_deg": final_angle,
         "max_door_angle_deg": float(np.nanmax(angles)) if np.isfinite(angles).any() else final_angle,
         "peak_force_z_n": peak_fz_task if peak_fz_task > -math.inf else 0.0,
-        "peak_force_z_1ms_n": float(diag[_diag("peak_force_z_n")]) if diag is not None else None,
+        "peak_force_z_1ms_n": diag["peak_force_z_n"] if diag else None,
         "max_speed_z_mps": float(np.max(np.abs(speeds))) if speeds else 0.0,
         "mean_speed_z_mps": float(np.mean(moving_speeds)) if moving_speeds else 0.0,
         "duration_s": duration,
@@ -335,15 +336,6 @@ def run_door_opening(opts: RunOptions, progress: Callable[[str], None] | None = 
                 "rejected_packets": int(fri.get("rejected", 0)) if fri else None},
     }
     return RunResult(summary, log, events)
-
-
-DIAG_FIELDS = ("level fri_state fri_quality min_quality answer_rate latency_s jitter_s miss_rate miss_counter "
-               "rejected_packets force_z_n peak_force_z_n peak_force_n speed_z_mps peak_speed_z_mps "
-               "peak_speed_mps saturated_cycles watchdog_tripped components_in_error overruns wrench_samples").split()
-
-
-def _diag(name: str) -> int:
-    return DIAG_FIELDS.index(name)
 
 
 def _free_udp_port() -> int:

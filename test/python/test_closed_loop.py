@@ -3,9 +3,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from safedoor import Deployment
-from safedoor.commands import FRI_STATUS_FIELDS, cartesian_command_vector
-from safedoor.door_task import DIAG_FIELDS
+from safedoor.commands import DIAGNOSTICS_FIELDS, cartesian_command_vector
+from safedoor.door_task import DoorScene, RunOptions, _Lockstep, _wait_for_command_mode
 from safedoor.strategy import DoorOpeningStrategy, StrategyParams
 from safedoor.tool import tool_frame
 
@@ -14,21 +13,12 @@ TOOL = tool_frame(ROOT / "models" / "lwr4plus.urdf")
 
 @pytest.fixture
 def loop():
-    d = Deployment.load(ROOT / "deployment" / "door_sim.xml",
-                        overrides={"FRI.local_port": 0, "LWRSim.obstacle_mass_kg": 0.0})
-    d["FRI"].configure()
-    d["LWRSim"].properties["remote_port"] = int(d["FRI"].call("bound_port"))
-    d.apply_auto()
-    for _ in range(300):  # the KRC's link statistics need 100 answered cycles before command mode
-        d.step(0.01)
-        quality = d["FRI"].ports["friStatus"].read()[FRI_STATUS_FIELDS.index("quality")]
-        if quality >= 2 and d["FRI"].call("handshake_outcome") in ("none", "refused"):
-            d["FRI"].call("request_command_mode")
-        if d["LWRSim"].ports["truthFriState"].read() == 2:
-            break
-    assert d["LWRSim"].ports["truthFriState"].read() == 2
-    yield d
-    d.close()
+    """door_sim.xml without the box, in command mode (the runner's own set-up and handshake)."""
+    link = _Lockstep(RunOptions(scene=DoorScene(obstacle_mass_kg=0.0)))
+    _wait_for_command_mode(link, link.d)
+    assert link.d["LWRSim"].ports["truthFriState"].read() == 2
+    yield link.d
+    link.close()
 
 
 def run_for(d, seconds, command=None, period=0.01):
@@ -68,15 +58,15 @@ def test_watchdog_stops_the_motion_within_its_time(loop):
     assert loop["TrajectoryGenerator"].ports["watchdogTripped"].read() == 1.0
     angles = np.degrees([a for _, a, _ in trace])
     assert angles[-1] - angles[30] < 0.3  # still after the impedance settles (0.3 s)
-    diag = dict(zip(DIAG_FIELDS, loop["Diagnostics"].ports["record"].read()))
+    diag = dict(zip(DIAGNOSTICS_FIELDS, loop["Diagnostics"].ports["record"].read()))
     assert diag["watchdog_tripped"] == 1.0
     assert "watchdog" in loop["Diagnostics"].call("message")
 
 
 def test_diagnostics_reports_the_link_and_every_component(loop):
     run_for(loop, 0.2)
-    diag = dict(zip(DIAG_FIELDS, loop["Diagnostics"].ports["record"].read()))
-    assert loop["Diagnostics"].call("field_names").split() == DIAG_FIELDS
+    diag = dict(zip(DIAGNOSTICS_FIELDS, loop["Diagnostics"].ports["record"].read()))
+    assert loop["Diagnostics"].call("field_names").split() == DIAGNOSTICS_FIELDS
     assert diag["fri_state"] == 2 and diag["fri_quality"] >= 2
     assert diag["answer_rate"] > 0.99 and diag["miss_counter"] == 0
     assert diag["wrench_samples"] > 150  # every 1 ms sample through the circular buffer
