@@ -77,9 +77,9 @@ void Activity::step(int64_t now_ns, bool timed_out) noexcept {
   int64_t t0 = monotonic_ns();
   component_.update(cycle);
   double dt = static_cast<double>(monotonic_ns() - t0) * 1e-9;
-  // In lockstep a cycle that costs more than its period is an overrun of the budget, not of the clock.
-  bool overrun = spec_.kind == ActivityKind::Periodic && dt > spec_.period_s;
-  record(dt, overrun);
+  // In lockstep simulated time waits for every cycle, so none is late: no overrun is counted, and what a run
+  // reports (Diagnostics' level among it) does not depend on the machine's load. The cycle times are kept.
+  record(dt, false);
 }
 
 void Activity::run_slaves(const Cycle& cycle) noexcept {

@@ -13,7 +13,7 @@ from typing import Callable, Iterable
 import numpy as np
 
 from safedoor.limits import run_limits
-from safedoor.link import DoorScene, Link, RunError, SceneRecording, ToolState, open_link
+from safedoor.link import DIAGNOSTICS_LEVELS, DoorScene, Link, RunError, SceneRecording, ToolState, open_link
 from safedoor.params import check, param
 from safedoor.strategy import CLOSE, OPEN, Command, DoorOpeningStrategy, StrategyParams, door_normal
 from safedoor.task import PeriodSample, RunRecorder, StallDetector, Stop, run_task
@@ -206,6 +206,8 @@ def run_door_phase(link: Link, opts: RunOptions, direction: int = OPEN, progress
         "duration_s": link.now() - phase.t_start,
         "wall_s": time.monotonic() - wall0,
         "events": task.events,
+        "diagnostics": {"worst_level": DIAGNOSTICS_LEVELS[phase.worst_diagnostics[0]],
+                        "worst_message": phase.worst_diagnostics[1]},
         "fri": {"min_quality": link.quality_name(phase.min_fri_quality),
                 "missed_packets": int(fri.get("missed", 0)) if fri else None,
                 "rejected_packets": int(fri.get("rejected", 0)) if fri else None},
@@ -240,6 +242,7 @@ def run_door(opts: RunOptions, direction: int = OPEN, progress: Callable[[str], 
                             "stop_detail": str(e), "peak_force_z_n": 0.0, "peak_force_z_1ms_n": None,
                             "max_speed_z_mps": 0.0, "mean_speed_z_mps": 0.0, "duration_s": 0.0,
                             "events": {"a": None, "b": None, "c": None},
+                            "diagnostics": {"worst_level": None, "worst_message": None},
                             "fri": {"min_quality": "?", "missed_packets": None, "rejected_packets": None}},
                            log, {"a": None, "b": None, "c": None})
     finally:

@@ -29,6 +29,7 @@ from safedoor.runtime import Deployment
 from safedoor.strategy import Command
 
 COMMAND_MODE = 2  # FRI state MONITOR = 1, COMMAND = 2
+DIAGNOSTICS_LEVELS = ("OK", "WARN", "ERROR")  # Diagnostics' level port: 0, 1, 2
 
 
 class RunError(RuntimeError):
@@ -189,12 +190,18 @@ class Link(ABC):
         v = self._port("FRI", "friStatus").read()
         return None if v is None else int(v["quality"])
 
+    def diagnostics_finding(self) -> tuple[int, str]:
+        """Diagnostics' level this cycle (0 OK, 1 WARN, 2 ERROR; 0 before its first cycle) and its message
+        ("OK" at level 0)."""
+        v = self._port("Diagnostics", "record").read()
+        if v is None or v["level"] < 1:
+            return 0, "OK"
+        return int(v["level"]), self.deployment["Diagnostics"].call("message")
+
     def fault(self) -> str | None:
         """Diagnostics' message when it reports an error (level 2), else None."""
-        v = self._port("Diagnostics", "record").read()
-        if v is not None and v["level"] >= 2:
-            return self.deployment["Diagnostics"].call("message")
-        return None
+        level, message = self.diagnostics_finding()
+        return message if level >= 2 else None
 
     def wait_for_command_mode(self, timeout_s: float = 3.0, poll_s: float = 0.01) -> None:
         """Ask the KRC for command mode once the link quality is OK, again if a handshake is refused;

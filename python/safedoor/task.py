@@ -49,17 +49,19 @@ class PhaseResult:
     t_start: float        # the link's clock at the phase's first period
     periods: int
     min_fri_quality: int  # the lowest FRI link quality seen: 0 UNACCEPTABLE .. 3 PERFECT
+    worst_diagnostics: tuple[int, str] = (0, "OK")  # Diagnostics' worst level seen (0 OK, 1 WARN, 2 ERROR), its first message
 
 
 def run_task(link: Link, task: Task, period_s: float, max_time_s: float,
              observers: Iterable[Callable[[PeriodSample], None]] = ()) -> PhaseResult:
     """Every period_s: read the tool, task.step(), send, tell the observers; until the task stops, the
-    link breaks or Diagnostics reports an error (reason "error"), or max_time_s has passed ("timeout").
-    The phase ends at its last period, without advancing: the link is left as it is, in command mode,
+    link breaks or Diagnostics reports an error (reason "error"), or max_time_s has passed ("timeout");
+    Diagnostics' worst level on the way is kept (a WARN does not stop the phase). The phase ends at its last period, without advancing: the link is left as it is, in command mode,
     holding what was last sent, and the next phase's first period is at that same instant."""
     observers = list(observers)
     t_start = link.now()
     min_quality, k = 3, 0
+    worst = (0, "OK")
     try:
         while True:
             t = link.now() - t_start
@@ -72,9 +74,11 @@ def run_task(link: Link, task: Task, period_s: float, max_time_s: float,
                 observe(sample)
             quality = link.fri_quality()
             min_quality = min(min_quality, int(quality)) if quality is not None else min_quality
-            fault = link.fault()
-            if fault is not None:
-                stop = Stop("error", fault, t)
+            level, message = link.diagnostics_finding()
+            if level > worst[0]:
+                worst = (level, message)
+            if level >= 2:
+                stop = Stop("error", message, t)
                 break
             if task.stop is not None:
                 stop = task.stop
@@ -86,7 +90,7 @@ def run_task(link: Link, task: Task, period_s: float, max_time_s: float,
             k += 1
     except RunError as e:
         stop = Stop("error", str(e))
-    return PhaseResult(stop, t_start, k + 1, min_quality)
+    return PhaseResult(stop, t_start, k + 1, min_quality, worst)
 
 
 class StallDetector:

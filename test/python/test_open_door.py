@@ -27,6 +27,7 @@ def test_paper_experiment_stops_by_angle_near_ninety_degrees(paper_run):
     assert s["peak_force_z_1ms_n"] < 25.0
     assert s["fri"]["min_quality"] in ("OK", "PERFECT")
     assert s["fri"]["rejected_packets"] == 0
+    assert s["diagnostics"] == {"worst_level": "OK", "worst_message": "OK"}, s["diagnostics"]
 
 
 def test_paper_experiment_meets_the_box(paper_run):
@@ -89,6 +90,10 @@ def test_stalled_task_script_is_stopped_by_the_watchdog():
     assert np.abs(late[:, 7]).max() < 0.005  # the tool stops once the watchdog zeroes the velocity
     angle_at_4 = late[late[:, 0] > 4.0][0, 1]
     assert abs(late[-1, 1] - angle_at_4) < 0.5
+    # Diagnostics' warning did not stop the run, and the summary keeps it
+    assert r.summary["stop_reason"] == "timeout", r.summary
+    assert r.summary["diagnostics"]["worst_level"] == "WARN", r.summary["diagnostics"]
+    assert "watchdog" in r.summary["diagnostics"]["worst_message"], r.summary["diagnostics"]
 
 
 def test_same_seed_same_log():

@@ -44,8 +44,6 @@ def _row(task: dict, summary: dict, log: np.ndarray) -> dict:
     ev = summary["events"]
     moving = log[log[:, 0] >= (ev["a"] or 0.0)] if len(log) else log
     t_stop = (ev["c"] - ev["a"]) if ev["c"] is not None and ev["a"] is not None else summary["duration_s"]
-    # The runner stops at a Diagnostics ERROR (its message starts with the level); WARN is not kept by it.
-    stopped_by_diagnostics = summary["stop_reason"] == "error" and str(summary["stop_detail"]).startswith("ERROR")
     peak = summary["peak_force_z_n"]
     return {"stop_reason": summary["stop_reason"], "door_angle_deg": summary["door_angle_deg"],
             "max_door_angle_deg": summary["max_door_angle_deg"], "time_to_stop_s": t_stop,
@@ -53,7 +51,7 @@ def _row(task: dict, summary: dict, log: np.ndarray) -> dict:
             "peak_force_z_n": peak, "peak_force_z_1ms_n": summary["peak_force_z_1ms_n"],
             "first_contact_force_n": first_contact_peak(moving[:, 4], task["f_brake"]) if len(moving) else math.nan,
             "stop_overshoot_n": peak - task["f_limit"] if door["blocked_at"] is not None else math.nan,
-            "diagnostics_level": "ERROR" if stopped_by_diagnostics else "OK",
+            "diagnostics_level": summary["diagnostics"]["worst_level"] or "",  # the worst seen: OK, WARN, ERROR
             "detail": summary["stop_detail"]}
 
 
