@@ -84,8 +84,9 @@ void CartesianImpedance::updateHook(const Cycle& cycle) {
     return;
   }
   q_ = q;
-  const Eigen::Isometry3d flange = kinematics_->forward(q);
-  const Jacobian jacobian = kinematics_->jacobian(q);
+  Eigen::Isometry3d flange;
+  Jacobian jacobian;
+  kinematics_->forward_and_jacobian(q, flange, jacobian);
 
   ImpedanceSetpoint sp;
   const bool have_setpoint = setpoint_in_.read(sp) != FlowStatus::NoData;

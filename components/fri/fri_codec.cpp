@@ -55,24 +55,30 @@ constexpr Range kCommandFloats[] = {
 };
 
 // --- little-endian primitives -------------------------------------------------------------
+// One load or store each on a little-endian host (the byte order of the wire), a byte swap on a big-endian one.
+
+constexpr bool kHostIsBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
 
 void put_u16(std::uint8_t* p, std::uint16_t v) noexcept {
-  p[0] = static_cast<std::uint8_t>(v);
-  p[1] = static_cast<std::uint8_t>(v >> 8);
+  if (kHostIsBigEndian) v = __builtin_bswap16(v);
+  std::memcpy(p, &v, sizeof v);
 }
 
 void put_u32(std::uint8_t* p, std::uint32_t v) noexcept {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
+  if (kHostIsBigEndian) v = __builtin_bswap32(v);
+  std::memcpy(p, &v, sizeof v);
 }
 
 std::uint16_t get_u16(const std::uint8_t* p) noexcept {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
+  std::uint16_t v;
+  std::memcpy(&v, p, sizeof v);
+  return kHostIsBigEndian ? __builtin_bswap16(v) : v;
 }
 
 std::uint32_t get_u32(const std::uint8_t* p) noexcept {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-  return v;
+  std::uint32_t v;
+  std::memcpy(&v, p, sizeof v);
+  return kHostIsBigEndian ? __builtin_bswap32(v) : v;
 }
 
 // Converting an out-of-range double to float is undefined behaviour in C++; make it +-Inf.

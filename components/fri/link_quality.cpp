@@ -58,6 +58,14 @@ AnswerClass LinkQualityMonitor::on_command_received(std::uint16_t refl_seq, doub
 }
 
 LinkStats LinkQualityMonitor::stats() const noexcept {
+  if (!stats_valid_) {
+    stats_ = compute_stats();
+    stats_valid_ = true;
+  }
+  return stats_;
+}
+
+LinkStats LinkQualityMonitor::compute_stats() const noexcept {
   LinkStats s;
   s.cycles = count_;
   s.miss_counter = miss_counter_;
@@ -121,6 +129,7 @@ void LinkQualityMonitor::write_to(InterfaceState& intf) const noexcept {
 void LinkQualityMonitor::reset() noexcept { *this = LinkQualityMonitor(config_); }
 
 void LinkQualityMonitor::push(const Slot& slot) noexcept {
+  stats_valid_ = false;  // a miss_counter_ increment follows its push, before any stats()
   ring_[head_] = slot;
   head_ = (head_ + 1) % kWindow;
   count_ = std::min(count_ + 1, kWindow);

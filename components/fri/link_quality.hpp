@@ -81,6 +81,7 @@ class LinkQualityMonitor {
   void close_due(double now_s) noexcept;
   AnswerClass on_command_received(std::uint16_t refl_seq, double t_received_s) noexcept;
 
+  // Computed once per change of the window (the emulator asks three times a cycle).
   LinkStats stats() const noexcept;
   FriQuality quality() const noexcept { return stats().quality; }
   // Fills answer_rate, latency, jitter, miss_rate, miss_counter and quality.
@@ -106,7 +107,8 @@ class LinkQualityMonitor {
     double sent_s = 0.0, answer_by_s = 0.0;
   };
 
-  void push(const Slot& slot) noexcept;
+  void push(const Slot& slot) noexcept;  // every change of the statistics goes through here
+  LinkStats compute_stats() const noexcept;
   void land(int k) noexcept;  // removes in-flight entry k, keeping the order of the rest
   FriQuality grade(const LinkStats& s, bool recent_miss) const noexcept;
 
@@ -118,6 +120,8 @@ class LinkQualityMonitor {
   int flight_count_ = 0;
   std::uint32_t miss_counter_ = 0;
   std::uint64_t late_ = 0, duplicate_ = 0, unknown_ = 0;
+  mutable LinkStats stats_{};
+  mutable bool stats_valid_ = false;
 };
 
 }  // namespace safedoor::fri

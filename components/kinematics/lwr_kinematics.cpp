@@ -56,6 +56,15 @@ JointLimits read_limits(const urdf::ModelInterface& model, const KDL::Chain& cha
   return limits;
 }
 
+Eigen::Isometry3d to_isometry(const KDL::Frame& f) noexcept {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    pose.translation()[r] = f.p(r);
+    for (int c = 0; c < 3; ++c) pose.linear()(r, c) = f.M(r, c);
+  }
+  return pose;
+}
+
 }  // namespace
 
 struct LwrKinematics::Impl {
@@ -97,13 +106,27 @@ LwrKinematics& LwrKinematics::operator=(LwrKinematics&&) noexcept = default;
 Eigen::Isometry3d LwrKinematics::forward(const JointVector& q) noexcept {
   impl_->load(q);
   impl_->fk.JntToCart(impl_->q, impl_->frame);
-  const KDL::Frame& f = impl_->frame;
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    pose.translation()[r] = f.p(r);
-    for (int c = 0; c < 3; ++c) pose.linear()(r, c) = f.M(r, c);
+  return to_isometry(impl_->frame);
+}
+
+void LwrKinematics::forward_and_jacobian(const JointVector& q, Eigen::Isometry3d& pose, Jacobian& jacobian) noexcept {
+  // KDL's ChainJntToJacSolver::JntToJac step by step (base-frame twists, the reference point moved to
+  // each new segment's tip), keeping the tip pose that ChainFkSolverPos_recursive computes the same way.
+  KDL::Jacobian& jac = impl_->kdl_jacobian;
+  KDL::Frame tip = KDL::Frame::Identity();
+  int j = 0;
+  for (const KDL::Segment& segment : impl_->chain.segments) {
+    const bool moves = segment.getJoint().getType() != KDL::Joint::None;
+    const double qj = moves ? q[j] : 0.0;
+    const KDL::Frame next = tip * segment.pose(qj);
+    KDL::Twist column;
+    if (moves) column = tip.M * segment.twist(qj, 1.0);
+    KDL::changeRefPoint(jac, next.p - tip.p, jac);
+    if (moves) jac.setColumn(j++, column);
+    tip = next;
   }
-  return pose;
+  pose = to_isometry(tip);
+  jacobian = jac.data;
 }
 
 Jacobian LwrKinematics::jacobian(const JointVector& q) noexcept {

@@ -37,6 +37,9 @@ class LwrKinematics {
   // Pose of the tip frame in the base frame.
   Eigen::Isometry3d forward(const JointVector& q) noexcept;
   Jacobian jacobian(const JointVector& q) noexcept;
+  // Both in one pass over the chain, the same numbers as forward(q) and jacobian(q) bit for bit
+  // (the Jacobian's pass computes the tip's pose on its way).
+  void forward_and_jacobian(const JointVector& q, Eigen::Isometry3d& pose, Jacobian& jacobian) noexcept;
   // Joint-space inertia M(q) of the chain, tool included.
   JointMatrix mass_matrix(const JointVector& q) noexcept;
   // Torque g(q) that holds the arm against gravity (the g of M qdd + c + g = tau).
