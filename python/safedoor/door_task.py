@@ -129,7 +129,7 @@ class DoorOpeningTask:
 
     def log_row(self, s: PeriodSample) -> list[float]:
         """One row of LOG_COLUMNS."""
-        return [s.t, s.link.door_angle_deg(), *s.tool.wrench[:3], *s.tool.twist[:3],
+        return [s.t, s.link.door_angle_deg(), *s.tool.wrench[:3].tolist(), *s.tool.twist[:3].tolist(),
                 float(self.command.velocity[2]), float(self.predicate)]
 
 

@@ -154,10 +154,11 @@ class Link(ABC):
     def _port(self, component: str, port: str):
         """A port's handle, looked up once: the task loop reads and writes the same ones every period."""
         ports = self.__dict__.setdefault("_ports", {})
-        key = (component, port)
-        if key not in ports:
-            ports[key] = self.deployment[component].ports[port]
-        return ports[key]
+        try:
+            return ports[component, port]
+        except KeyError:
+            handle = ports[component, port] = self.deployment[component].ports[port]
+            return handle
 
     def tool_state(self) -> ToolState:
         pose = self._port("CartesianImpedance", "toolPose").read()
@@ -187,16 +188,15 @@ class Link(ABC):
     def fri_quality(self) -> int | None:
         """friStatus' quality alone (0 UNACCEPTABLE .. 3 PERFECT; None before the first measurement): read
         every task period)."""
-        v = self._port("FRI", "friStatus").read()
-        return None if v is None else int(v["quality"])
+        return self._port("FRI", "friStatus").read_field("quality")
 
     def diagnostics_finding(self) -> tuple[int, str]:
         """Diagnostics' level this cycle (0 OK, 1 WARN, 2 ERROR; 0 before its first cycle) and its message
         ("OK" at level 0)."""
-        v = self._port("Diagnostics", "record").read()
-        if v is None or v["level"] < 1:
+        level = self._port("Diagnostics", "record").read_field("level")
+        if level is None or level < 1:
             return 0, "OK"
-        return int(v["level"]), self.deployment["Diagnostics"].call("message")
+        return level, self.deployment["Diagnostics"].call("message")
 
     def fault(self) -> str | None:
         """Diagnostics' message when it reports an error (level 2), else None."""

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -68,12 +69,17 @@ class Port:
         value, status = self._h.read_status()
         return (Record(value, self.fields) if isinstance(value, dict) else value), status
 
+    def read_field(self, name: str) -> Any:
+        """One field of a record port's latest sample (None before the first), without converting the others;
+        ValueError naming the fields for an unknown one."""
+        return self._h.read_field(name)
+
     def write(self, value: Any) -> None:
         """Write one sample: a number, anything numpy turns into the port's vector or matrix, or for a record
         a mapping or dataclass with every field by name."""
         if self.fields:
             if dataclasses.is_dataclass(value) and not isinstance(value, type):
-                value = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}
+                value = {name: getattr(value, name) for name in _field_names(type(value))}
             if not isinstance(value, Mapping):
                 raise TypeError(f"port {self.full_name} takes a {self.type} record: a mapping or a dataclass with "
                                 f"the fields {', '.join(self.fields)}")
@@ -83,6 +89,11 @@ class Port:
 
     def __repr__(self) -> str:
         return f"<Port {self.full_name} {'in' if self.is_input else 'out'} {self.type}>"
+
+
+@functools.cache
+def _field_names(cls: type) -> tuple[str, ...]:
+    return tuple(f.name for f in dataclasses.fields(cls))
 
 
 def _plain(value: Any) -> Any:

@@ -69,25 +69,39 @@ py::object host_to_py(const HostMatrix& m) {
   return matrix_to_py(m);
 }
 
-// A record's flat sample as a dict, field by field in declaration order: a number as float, int or bool
-// (an enum as its int), a vector as a 1-D array, a matrix or frame as a 2-D array.
+// One field of a record's flat sample: a number as float, int or bool (an enum as its int), a vector as a
+// 1-D array, a matrix or frame as a 2-D array.
+py::object field_to_py(const HostMatrix& m, const HostField& f) {
+  const double* at = m.data() + f.offset;
+  if (f.rows * f.cols > 1) return f.cols == 1 ? py::array_t<double>(f.rows, at) : py::array_t<double>({f.rows, f.cols}, at);
+  if (f.kind == "bool") return py::bool_(*at != 0.0);
+  if (f.kind == "int" || f.kind == "enum") return py::int_(static_cast<long long>(std::llround(*at)));
+  return py::float_(*at);
+}
+
+// A record's flat sample as a dict, field by field in declaration order.
 py::dict record_to_py(const HostMatrix& m, const std::vector<HostField>& fields) {
   py::dict out;
-  for (const auto& f : fields) {
-    const double* at = m.data() + f.offset;
-    py::object v;
-    if (f.rows * f.cols > 1) v = f.cols == 1 ? py::array_t<double>(f.rows, at) : py::array_t<double>({f.rows, f.cols}, at);
-    else if (f.kind == "bool") v = py::bool_(*at != 0.0);
-    else if (f.kind == "int" || f.kind == "enum") v = py::int_(static_cast<long long>(std::llround(*at)));
-    else v = py::float_(*at);
-    out[py::str(f.name)] = v;
-  }
+  for (const auto& f : fields) out[py::str(f.name)] = field_to_py(m, f);
+  return out;
+}
+
+std::string field_names(const std::vector<HostField>& fields) {
+  std::string out;
+  for (const auto& f : fields) out += (out.empty() ? "" : ", ") + f.name;
   return out;
 }
 
 struct PortHandle {
   std::shared_ptr<Deployment> owner;
   PortBase* port;
+  // The port's record schema, built once: a task reads and writes the same ports every period.
+  std::shared_ptr<const std::vector<HostField>> schema;
+
+  const std::vector<HostField>& host_fields() {
+    if (!schema) schema = std::make_shared<const std::vector<HostField>>(port->host_fields());
+    return *schema;
+  }
 
   std::string where() const { return "port " + port->full_name() + " (" + port->type_name() + ")"; }
 
@@ -110,21 +124,35 @@ struct PortHandle {
     const FlowStatus fs = s.value.status;
     if (fs == FlowStatus::NoData) return py::make_tuple(py::none(), to_string(fs));
     const HostMatrix& m = s.value.matrix;
-    const std::vector<HostField> fields = port->host_fields();
+    const std::vector<HostField>& fields = host_fields();
     return py::make_tuple(fields.empty() ? host_to_py(m) : py::object(record_to_py(m, fields)), to_string(fs));
+  }
+
+  // One field of a record port's latest sample (None before the first), without the whole record.
+  py::object read_field(const std::string& name) {
+    const std::vector<HostField>& fields = host_fields();
+    const HostField* field = nullptr;
+    for (const auto& f : fields) field = f.name == name ? &f : field;
+    if (!field) {
+      throw py::value_error(where() + ": no field '" + name + "'" +
+                            (fields.empty() ? std::string(" (not a record)") : " (fields: " + field_names(fields) + ")"));
+    }
+    Expected<HostSample> s = port->host_read();
+    check(s);
+    if (s.value.status == FlowStatus::NoData) return py::none();
+    return field_to_py(s.value.matrix, *field);
   }
 
   // Every field by name, none unknown; each converted to its shape, row-major.
   HostMatrix record_from_py(const py::handle& o, const std::vector<HostField>& fields) const {
-    std::string names;
-    for (const auto& f : fields) names += (names.empty() ? "" : ", ") + f.name;
-    if (!py::isinstance<py::dict>(o)) throw py::type_error(where() + " takes a record: a dict of " + names);
+    const auto names = [&fields] { return field_names(fields); };  // for the messages only
+    if (!py::isinstance<py::dict>(o)) throw py::type_error(where() + " takes a record: a dict of " + names());
     py::dict d = py::reinterpret_borrow<py::dict>(o);
     for (auto item : d) {
       const std::string key = py::str(item.first);
       bool known = false;
       for (const auto& f : fields) known = known || f.name == key;
-      if (!known) throw py::value_error(where() + ": unknown field '" + key + "' (fields: " + names + ")");
+      if (!known) throw py::value_error(where() + ": unknown field '" + key + "' (fields: " + names() + ")");
     }
     HostMatrix m(fields.back().offset + fields.back().rows * fields.back().cols, 1);
     for (const auto& f : fields) {
@@ -152,7 +180,7 @@ struct PortHandle {
   }
 
   void write(const py::handle& o) {
-    const std::vector<HostField> fields = port->host_fields();
+    const std::vector<HostField>& fields = host_fields();
     if (!fields.empty()) {
       check(port->host_write(record_from_py(o, fields)));
       return;
@@ -335,7 +363,7 @@ PYBIND11_MODULE(_core, m) {
       .def("port", [](const ComponentHandle& h, const std::string& n) {
         PortBase* p = h.c->port(n);
         if (!p) throw py::key_error(h.c->name() + " has no port '" + n + "'");
-        return PortHandle{h.owner, p};
+        return PortHandle{h.owner, p, nullptr};
       })
       .def_property_readonly("operation_names", [](const ComponentHandle& h) {
         std::vector<std::string> out;
@@ -378,5 +406,7 @@ PYBIND11_MODULE(_core, m) {
       .def("read_status", &PortHandle::read_status,
            "(value, status): the latest sample of an output port (None before the first; a dict of the fields for a\n"
            "record type), and NoData/OldData/NewData.")
+      .def("read_field", &PortHandle::read_field, py::arg("name"),
+           "One field of a record port's latest sample (None before the first); ValueError for an unknown field.")
       .def("write", &PortHandle::write, py::arg("value"), "Write a sample to an input port that no component writes.");
 }

@@ -113,6 +113,20 @@ TEST_F(KdlVsMujoco, GeometricJacobianOfTcpAgrees) {
   }
 }
 
+TEST_F(KdlVsMujoco, PoseAndJacobianInOnePassAreThoseOfTheTwoSolvers) {
+  for (const char* tip : {"tcp", "flange"}) {
+    sk::LwrKinematics kdl(kModels + "lwr4plus.urdf", tip);
+    for (const safedoor::JointVector& q : configurations(kdl.limits())) {
+      Eigen::Isometry3d pose;
+      safedoor::Jacobian jacobian;
+      kdl.forward_and_jacobian(q, pose, jacobian);
+      // Bit for bit: CartesianImpedance's numbers do not change with the pass it uses.
+      EXPECT_TRUE(pose.matrix() == kdl.forward(q).matrix()) << tip;
+      EXPECT_TRUE(jacobian == kdl.jacobian(q)) << tip;
+    }
+  }
+}
+
 TEST_F(KdlVsMujoco, MassMatrixAgrees) {
   sk::LwrKinematics kdl(kModels + "lwr4plus.urdf", "tcp");
   for (const safedoor::JointVector& q : configurations(kdl.limits())) {

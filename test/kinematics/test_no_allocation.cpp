@@ -22,6 +22,10 @@ TEST(LwrKinematics, PerCycleCallsDoNotAllocate) {
     sink += kinematics.jacobian(q)(0, 0);
     sink += kinematics.mass_matrix(q)(0, 0);
     sink += kinematics.gravity_torque(q)[1];
+    Eigen::Isometry3d pose;
+    safedoor::Jacobian jacobian;
+    kinematics.forward_and_jacobian(q, pose, jacobian);
+    sink += pose.translation().y() + jacobian(1, 1);
   }
   EXPECT_EQ(safedoor::heap::end(), 0);
   EXPECT_NE(sink, 0.0);

@@ -95,6 +95,15 @@ def test_records_are_read_and_written_by_the_field_names_the_cpp_struct_declares
     assert isinstance(st["received"], int) and st["received"] > 0 and st["commanding"] is True
     sim = d["LWRSim"].ports["simStatus"].read()
     assert sim["entered_command"] == 1 and sim.label("quality") in ("OK", "PERFECT")
+    port = d["FRI"].ports["friStatus"]
+    st = port.read()  # read_field takes one field of the latest sample, typed as in the whole record
+    assert port.read_field("quality") == st["quality"] and isinstance(port.read_field("quality"), int)
+    assert port.read_field("commanding") is True and port.read_field("received") == st["received"]
+    assert port.read_field("latency_s") == st["latency_s"]
+    with pytest.raises(ValueError, match="port FRI.friStatus \\(FriStatus\\): no field 'qualty' \\(fields: timestamp_s, "):
+        port.read_field("qualty")
+    with pytest.raises(ValueError, match="no field 'x' \\(not a record\\)"):
+        d["LWRSim"].ports["truthDoorAngle"].read_field("x")
     cmd = d["TrajectoryGenerator"].ports["command"]
     assert list(cmd.fields) == ["velocity", "stiffness", "damping", "force", "tool", "segment_time_s"]
     assert cmd.fields["tool"]["shape"] == (4, 4) and cmd.fields["velocity"]["shape"] == (6, 1)
