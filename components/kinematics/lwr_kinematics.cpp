@@ -110,8 +110,9 @@ Eigen::Isometry3d LwrKinematics::forward(const JointVector& q) noexcept {
 }
 
 void LwrKinematics::forward_and_jacobian(const JointVector& q, Eigen::Isometry3d& pose, Jacobian& jacobian) noexcept {
-  // KDL's ChainJntToJacSolver::JntToJac step by step (base-frame twists, the reference point moved to
-  // each new segment's tip), keeping the tip pose that ChainFkSolverPos_recursive computes the same way.
+  // KDL's ChainJntToJacSolver::JntToJac step by step (base-frame twists, the reference point of the
+  // columns so far moved to each new segment's tip; JntToJac moves the later ones too, which are then
+  // overwritten), keeping the tip pose that ChainFkSolverPos_recursive computes the same way.
   KDL::Jacobian& jac = impl_->kdl_jacobian;
   KDL::Frame tip = KDL::Frame::Identity();
   int j = 0;
@@ -119,10 +120,9 @@ void LwrKinematics::forward_and_jacobian(const JointVector& q, Eigen::Isometry3d
     const bool moves = segment.getJoint().getType() != KDL::Joint::None;
     const double qj = moves ? q[j] : 0.0;
     const KDL::Frame next = tip * segment.pose(qj);
-    KDL::Twist column;
-    if (moves) column = tip.M * segment.twist(qj, 1.0);
-    KDL::changeRefPoint(jac, next.p - tip.p, jac);
-    if (moves) jac.setColumn(j++, column);
+    const KDL::Vector shift = next.p - tip.p;
+    for (int k = 0; k < j; ++k) jac.setColumn(k, jac.getColumn(k).RefPoint(shift));
+    if (moves) jac.setColumn(j++, tip.M * segment.twist(qj, 1.0));
     tip = next;
   }
   pose = to_isometry(tip);

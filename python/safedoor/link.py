@@ -153,11 +153,10 @@ class Link(ABC):
 
     def _port(self, component: str, port: str):
         """A port's handle, looked up once: the task loop reads and writes the same ones every period."""
-        ports = self.__dict__.setdefault("_ports", {})
         try:
-            return ports[component, port]
-        except KeyError:
-            handle = ports[component, port] = self.deployment[component].ports[port]
+            return self._ports[component, port]
+        except (AttributeError, KeyError):
+            handle = self.__dict__.setdefault("_ports", {})[component, port] = self.deployment[component].ports[port]
             return handle
 
     def tool_state(self) -> ToolState:
