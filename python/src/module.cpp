@@ -5,6 +5,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+
 #include "kinematics/urdf_to_kdl.hpp"
 #include "register_all.hpp"
 #include "runtime/deployment.hpp"
@@ -143,6 +145,23 @@ struct PortHandle {
     return field_to_py(s.value.matrix, *field);
   }
 
+  // What a task writes every period, taken as it is: a float for a number, a C-ordered float64 array of
+  // the field's shape (or 1-D of its size). Anything else goes through to_value (and its messages).
+  static bool copy_plain(const py::handle& item, const HostField& f, double* out) {
+    const int n = f.rows * f.cols;
+    if (n == 1 && PyFloat_CheckExact(item.ptr())) {
+      *out = PyFloat_AS_DOUBLE(item.ptr());
+      return true;
+    }
+    if (!py::isinstance<py::array>(item)) return false;
+    const auto a = py::reinterpret_borrow<py::array>(item);
+    const bool shaped = a.ndim() == 1 ? a.shape(0) == n : a.ndim() == 2 && a.shape(0) == f.rows && a.shape(1) == f.cols;
+    if (!shaped || !a.dtype().is(py::dtype::of<double>()) || !(a.flags() & py::array::c_style)) return false;
+    const auto* data = static_cast<const double*>(a.data());
+    std::copy(data, data + n, out);
+    return true;
+  }
+
   // Every field by name, none unknown; each converted to its shape, row-major.
   HostMatrix record_from_py(const py::handle& o, const std::vector<HostField>& fields) const {
     const auto names = [&fields] { return field_names(fields); };  // for the messages only
@@ -157,8 +176,10 @@ struct PortHandle {
     HostMatrix m(fields.back().offset + fields.back().rows * fields.back().cols, 1);
     for (const auto& f : fields) {
       if (!d.contains(f.name)) throw py::value_error(where() + ": missing field '" + f.name + "'");
-      Value v = to_value(d[py::str(f.name)]);
+      const py::object item = d[py::str(f.name)];
       const int n = f.rows * f.cols;
+      if (copy_plain(item, f, m.data() + f.offset)) continue;
+      Value v = to_value(item);
       if (auto* x = std::get_if<Eigen::MatrixXd>(&v); x && x->size() == n) {
         for (int r = 0; r < f.rows; ++r)
           for (int c = 0; c < f.cols; ++c)
