@@ -72,8 +72,10 @@ LinkStats LinkQualityMonitor::compute_stats() const noexcept {
   int answered = 0;
   double sum = 0.0;
   bool recent_miss = false;
-  for (int k = 1; k <= count_; ++k) {
-    const Slot& slot = ring_[(head_ - k + kWindow) % kWindow];
+  // Newest first (the order of the sum stays that of the window), without a modulo per slot.
+  for (int k = 1, i = head_ - 1; k <= count_; ++k, --i) {
+    if (i < 0) i += kWindow;
+    const Slot& slot = ring_[i];
     if (!slot.answered) {
       recent_miss = recent_miss || k <= config_.perfect_clean_cycles;
       continue;

@@ -52,9 +52,10 @@ void ArmPhysics::capture_external() noexcept {
       j(k, i) = jacp_[k * nv + dof_[i]];
       j(3 + k, i) = jacr_[k * nv + dof_[i]];
     }
+  // J J^T + damping is symmetric positive definite: Cholesky (LLT), no pivoting needed.
   constexpr double kDamping2 = 1e-12;  // (1e-6)^2: invisible unless J is singular
   const Eigen::Matrix<double, 6, 6> jjt = j * j.transpose() + kDamping2 * Eigen::Matrix<double, 6, 6>::Identity();
-  const Vector6 w_world = jjt.ldlt().solve(j * external_.joint_torque);
+  const Vector6 w_world = jjt.llt().solve(j * external_.joint_torque);
   const Mat3 rf = Eigen::Map<const Mat3>(d->site_xmat + 9 * flange_site_);
   external_.flange_wrench.head<3>() = rf.transpose() * w_world.head<3>();
   external_.flange_wrench.tail<3>() = rf.transpose() * w_world.tail<3>();
@@ -84,7 +85,7 @@ void ArmPhysics::capture_external() noexcept {
       j(3 + k, i) = jacr_[k * nv + dof_[i]];
     }
   const Eigen::Matrix<double, 6, 6> jjt_e = j * j.transpose() + kDamping2 * Eigen::Matrix<double, 6, 6>::Identity();
-  Vector6 w_e = jjt_e.ldlt().solve(j * arm_rows(qfrc_.data()));
+  Vector6 w_e = jjt_e.llt().solve(j * arm_rows(qfrc_.data()));
   const Vec3 p = Eigen::Map<const Vec3>(d->site_xpos + 3 * tcp_site_);
   const Vec3 p_flange = Eigen::Map<const Vec3>(d->site_xpos + 3 * flange_site_);
   w_e.head<3>() += applied_.head<3>();
