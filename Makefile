@@ -68,10 +68,12 @@ demo: build
 	      "out/demo/01-close/, out/demo/01-open/ (each phase's files), out/demo/door.mp4 and out/demo/door.png"
 
 # Choosing K and B (README, "Choosing K and B"): an 8 x 8 grid over the default doors on a local Dask cluster
-# (about 25 minutes on 2 idle cores); a second run reuses the finished runs. Copies the heatmap to docs/.
+# (about 11 minutes on 2 idle cores); a second run reuses the finished runs. Copies the heatmap and the
+# recommendation to docs/ (the README shows them).
 study: build
 	$(VPY) scripts/select_impedance.py --stiffness log:500:64000:8 --damping log:10:1280:8 --out out/study
 	cp out/study/heatmaps.png docs/impedance_heatmaps.png
+	cp out/study/recommendation.json docs/impedance_recommendation.json
 	@echo "study: see out/study/report.md, out/study/recommendation.json and docs/impedance_heatmaps.png"
 
 # Every benchmark (about 3 minutes); rewrites docs/benchmarks.md and docs/bench_scaling.png.

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from safedoor.limits import BLOCKED_STOPS
 
-POINT_COLUMNS = ["stiffness", "damping", "ramp", "safe", "unstable", "worst_speed_ratio", "worst_speed_ratio_1ms",
+POINT_COLUMNS = ["stiffness", "damping", "ramp", "safe", "worst_diagnostics_level", "worst_speed_ratio", "worst_speed_ratio_1ms",
                  "worst_force_ratio", "worst_force_ratio_1ms", "worst_first_contact_force_n", "worst_stop_overshoot_n",
                  "mean_opening_time_s", "doors_opened", "doors", "failures"]
 
@@ -28,6 +28,12 @@ class Limits:
 def _nanmax(values) -> float:
     vals = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
     return max(vals) if vals else math.nan
+
+
+def worst_level(levels) -> str:
+    """The worst of Diagnostics' levels OK < WARN < ERROR ("" for a run that raised counts as nothing)."""
+    order = ["", "OK", "WARN", "ERROR"]
+    return max((lv if lv in order else "" for lv in levels), key=order.index, default="")
 
 
 def door_failures(row: dict, lim: Limits) -> list[str]:
@@ -64,7 +70,7 @@ def evaluate_points(rows: list[dict], lim: Limits) -> list[dict]:
         opened = [r for r in runs if r["stop_reason"] == "angle"]
         points.append({
             "stiffness": k, "damping": b, "ramp": ramp, "safe": not failures,
-            "unstable": any(r["diagnostics_level"] == "ERROR" for r in runs),
+            "worst_diagnostics_level": worst_level(r["diagnostics_level"] for r in runs),
             "worst_speed_ratio": _nanmax(r["peak_speed_mps"] / lim.v_max for r in runs),
             "worst_speed_ratio_1ms": _nanmax((r["peak_speed_1ms_mps"] or math.nan) / lim.v_max for r in runs),
             "worst_force_ratio": _nanmax(r["peak_force_z_n"] / lim.f_limit for r in runs),

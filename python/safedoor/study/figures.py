@@ -68,7 +68,7 @@ def heatmaps(points: list[dict], grid: Grid, path: Path, paper: tuple[float, flo
                           if k in ranges and not (ranges[k][0] < b < ranges[k][1])]
     for i, ramp in enumerate(grid.ramp):
         safe = _matrix(points, grid, ramp, "safe")
-        unstable = _matrix(points, grid, ramp, "unstable")
+        errors = _matrix([{**p, "error": p["worst_diagnostics_level"] == "ERROR"} for p in points], grid, ramp, "error")
         for j, (key, title, cmap, lim) in enumerate(panels):
             ax = axes[i][j]
             m = _matrix(points, grid, ramp, key)
@@ -79,7 +79,7 @@ def heatmaps(points: list[dict], grid: Grid, path: Path, paper: tuple[float, flo
                 if np.isfinite(v):
                     ax.text(ki, bi, f"{v:.2f}" if key != "mean_opening_time_s" else f"{v:.1f}", ha="center",
                             va="center", fontsize=6.5, color="black")
-            for (bi, ki), u in np.ndenumerate(unstable):
+            for (bi, ki), u in np.ndenumerate(errors):
                 if u == 1:
                     ax.add_patch(plt.Rectangle((ki - 0.5, bi - 0.5), 1, 1, fill=True, facecolor="0.35",
                                                hatch="xx", edgecolor="white", lw=0))
@@ -100,12 +100,13 @@ def heatmaps(points: list[dict], grid: Grid, path: Path, paper: tuple[float, flo
             ax.set_xlabel("stiffness K (N/m)")
             ax.set_ylabel("damping B (Ns/m)")
             ax.set_title(f"{title}, ramp {ramp:g} s", fontsize=9)
-            if i == 0 and j == 0:
-                ax.legend(loc="upper left", fontsize=7, framealpha=0.8)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    if handles:  # below the panels, where it hides no cell
+        fig.legend(handles, labels, loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
     fig.suptitle("White outline: safe (every door within the limits).  Grey, cross-hatched: a run ended in a "
                  "Diagnostics ERROR.  Hatched //: outside the derived stable range (docs/impedance-selection.md).",
                  fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.05 / rows, 1, 1))
     fig.savefig(path, dpi=100)
     plt.close(fig)
 

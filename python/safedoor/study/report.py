@@ -8,9 +8,27 @@ def _f(v, fmt="{:.3f}") -> str:
     return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else fmt.format(v)
 
 
+def _diagnostics_lines(points: list[dict], runs) -> list[str]:
+    """How many points saw a Diagnostics ERROR or WARN on some door, and what it said (per point, the first)."""
+    out = []
+    for level in ("ERROR", "WARN"):
+        hit = [p for p in points if p["worst_diagnostics_level"] == level]
+        out.append(f"{len(hit)} points had a run whose worst Diagnostics level was {level}" + (":" if hit else "."))
+        for p in hit[:20]:
+            key = (p["stiffness"], p["damping"], p["ramp"])
+            first = next((r for r in runs if (r["stiffness"], r["damping"], r["ramp"]) == key
+                          and r["diagnostics_level"] == level), None)
+            said = f" ({first['door']}: {first['detail']})" if first and level == "ERROR" else \
+                f" ({first['door']})" if first else ""
+            out.append(f"- K {p['stiffness']:g}, B {p['damping']:g}, ramp {p['ramp']:g}{said}")
+        if len(hit) > 20:
+            out.append(f"- ... and {len(hit) - 20} more")
+    return out
+
+
 def write_report(path, *, command: str, grid, doors, lim, points: list[dict], best: dict | None,
                  paper: dict | None, runs_total: int, computed: int, wall_s: float, workers: str,
-                 stability_note: str) -> None:
+                 stability_note: str, runs: list[dict] = ()) -> None:
     safe = [p for p in points if p["safe"]]
     out = ["# Choosing K and B: study report", "",
            f"Command: `{command}`", "",
@@ -31,11 +49,7 @@ def write_report(path, *, command: str, grid, doors, lim, points: list[dict], be
         out += [f"| {p['stiffness']:g} | {p['damping']:g} | {p['ramp']:g} | {p['worst_speed_ratio']:.3f} | "
                 f"{p['worst_force_ratio']:.3f} | {_f(p['mean_opening_time_s'], '{:.2f}')} |"
                 for p in sorted(safe, key=lambda p: p["mean_opening_time_s"])]
-    unstable = [p for p in points if p["unstable"]]
-    out += ["", "## Stability", "", stability_note, "",
-            f"{len(unstable)} points had a run end in a Diagnostics ERROR"
-            + (": " + ", ".join(f"(K {p['stiffness']:g}, B {p['damping']:g})" for p in unstable[:20])
-               + (" ..." if len(unstable) > 20 else "") if unstable else ".")]
+    out += ["", "## Stability", "", stability_note, "", "## Diagnostics", ""] + _diagnostics_lines(points, runs)
     out += ["", "## Recommendation", ""]
     if best is None:
         out += ["**No safe point.** What failed, per point (the first three failures):", ""]

@@ -109,7 +109,8 @@ def write_outputs(cfg: StudyConfig, grid_tasks, paper_tasks, rows: dict, compute
         rec.unlink()  # an earlier sweep's answer is not this one's
     write_report(out / "report.md", command=cfg.command, grid=cfg.grid, doors=cfg.doors, lim=lim, points=points,
                  best=best, paper=paper, runs_total=len(grid_rows) + len(paper_rows), computed=computed,
-                 wall_s=wall_s, workers=workers, stability_note=stability_summary())
+                 wall_s=wall_s, workers=workers, stability_note=stability_summary(),
+                 runs=grid_rows)
     if best is None:
         _say(cfg, f"select_impedance: no safe point; see {out / 'report.md'}")
         first = points[0]["failures"].split("; ")[0] if points else ""
