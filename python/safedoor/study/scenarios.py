@@ -1,15 +1,15 @@
 """The doors of a study: a built-in default set, or `[[door]]` tables of a TOML file.
 
-Python's tomllib gives values without their lines, so a bad key or value is located by scanning the text:
-the n-th `[[door]]` header, then the `key =` line below it.
+Errors name the file and line (safedoor.toml_tables finds them).
 """
 from __future__ import annotations
 
 import math
 import re
-import tomllib
 from dataclasses import asdict, dataclass
 from pathlib import Path
+
+from safedoor.toml_tables import read_tables
 
 KEYS = ("name", "hinge", "width", "obstacle_mass", "blocked_at", "max_time")
 REQUIRED = ("name", "hinge", "width", "obstacle_mass")
@@ -70,54 +70,13 @@ def _rules(key: str, value) -> str | None:
     return None if lo <= value <= hi else f"must be within [{lo:g}, {hi:g}] ({unit})"
 
 
-def _header_lines(lines: list[str]) -> list[int]:
-    return [i + 1 for i, line in enumerate(lines) if re.match(r"^\s*\[\[\s*door\s*\]\]", line)]
-
-
-def _key_line(lines: list[str], start: int, key: str) -> int:
-    """The line of `key =` in the table that starts at line `start` (1-based), else `start`."""
-    pattern = re.compile(rf"^\s*(\"{re.escape(key)}\"|'{re.escape(key)}'|{re.escape(key)})\s*=")
-    for i in range(start, len(lines)):
-        if re.match(r"^\s*\[", lines[i]):
-            break
-        if pattern.match(lines[i]):
-            return i + 1
-    return start
-
-
-def _top_level_line(lines: list[str], key: str) -> int:
-    k = re.escape(key)
-    for i, line in enumerate(lines):
-        if re.match(rf"^\s*(\[+\s*{k}\s*\]+|{k}\s*=)", line):
-            return i + 1
-    return 1
-
-
 def load_doors(path: Path) -> list[Door]:
-    try:
-        text = Path(path).read_text()
-    except OSError as e:
-        raise ScenarioError(f"{path}: cannot read ({e.strerror})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        m = re.search(r"\(at line (\d+), column \d+\)", str(e))
-        where = f"{path}:{m.group(1)}" if m else f"{path}"
-        what = re.sub(r" \(at line.*", "", str(e))
-        raise ScenarioError(f"{where}: {what}") from None
-    lines = text.splitlines()
-    for key in data:
-        if key != "door":
-            raise ScenarioError(f"{path}:{_top_level_line(lines, key)}: unknown key '{key}' (expected [[door]] tables)")
-    tables = data.get("door")
-    if not isinstance(tables, list) or not tables or not all(isinstance(t, dict) for t in tables):
-        raise ScenarioError(f"{path}:1: no [[door]] table (each door is a [[door]] table)")
-    headers = _header_lines(lines)
+    f = read_tables(path, "door", ScenarioError, "cannot read", "each door is a [[door]] table")
     doors, names = [], {}
-    for n, table in enumerate(tables):
-        start = headers[n] if n < len(headers) else 1
+    for n, table in enumerate(f.tables):
+        start = f.table_line(n)
         for key, value in table.items():
-            line = _key_line(lines, start, key)
+            line = f.key_line(n, key)
             if key not in KEYS:
                 raise ScenarioError(f"{path}:{line}: door {n + 1}: unknown key '{key}' (keys: {', '.join(KEYS)})")
             why = _rules(key, value)
@@ -127,7 +86,7 @@ def load_doors(path: Path) -> list[Door]:
         if missing:
             raise ScenarioError(f"{path}:{start}: door {n + 1}: missing {', '.join(missing)}")
         if table["name"] in names:
-            raise ScenarioError(f"{path}:{_key_line(lines, start, 'name')}: door {n + 1}: name '{table['name']}' "
+            raise ScenarioError(f"{path}:{f.key_line(n, 'name')}: door {n + 1}: name '{table['name']}' "
                                 f"already used by door {names[table['name']] + 1}")
         names[table["name"]] = n
         doors.append(Door(name=table["name"], hinge=table["hinge"], width=float(table["width"]),
