@@ -29,37 +29,85 @@ def floor_reading(b: dict) -> str:
 
 
 def lockstep_reading(l: dict) -> str:
-    """Where the stack's cost beyond the floor goes, and what 1.15 would leave for it, from the figures."""
+    """Where the stack's cost beyond the floor goes, what 1.15 would leave for it, and for each missed target its
+    measured cause and what would remove it, from the figures and bench/instruction_counts.json."""
     pc, floor = l["per_cycle_us"], 2 * l["bare"]["us_per_step"]
     budget = 0.15 * floor
     beyond = l["loop_us_per_cycle"] - floor
     emulator, controller = pc.get("LWRSim", 0) - floor, pc.get("FRI", 0)
     rest = beyond - emulator - controller - pc.get("Diagnostics", 0)
-    head = (f"The stack spends {beyond:.1f} µs per cycle beyond the floor's {floor:.1f} µs: the emulator's own work "
+    text = (f"The stack spends {beyond:.1f} µs per cycle beyond the floor's {floor:.1f} µs: the emulator's own work "
             f"{emulator:.1f} µs, the controller {controller:.1f} µs, the executor and the Python task loop {rest:.1f} µs.")
     if beyond <= budget:
-        return head + f" That is within the {budget:.1f} µs that a ratio of 1.15 leaves."
-    return (head + f" A ratio of 1.15 leaves {budget:.1f} µs for all of it: the controller alone (the paper's "
-            f"trajectory generator and Cartesian impedance law, section 1) takes {controller / budget:.0%} of that.")
+        text += f" That is within the {budget:.1f} µs that a ratio of 1.15 leaves."
+    else:
+        text += (f" A ratio of 1.15 leaves {budget:.1f} µs for all of it: the controller alone (the paper's "
+                 f"trajectory generator and Cartesian impedance law, section 1) takes {controller / budget:.0%} of that.")
+    rows = _instruction_rows()
+    ratio = l.get("ratio", l["loop_us_per_cycle"] / floor)
+    rtf = l.get("rtf_loop", 1000.0 / l["loop_us_per_cycle"])
+    rtf_missed, ratio_missed = rtf < 28, ratio > 1.15
+    if not rows or not (rtf_missed or ratio_missed):
+        return text
+    k = {key: r["after"] for key, r in rows.items() if key != "_"}
+    cause = (f"By instructions (the table below) what is left beyond the physics' {k['physics']:.0f} k per cycle is "
+             f"work the KRC or the paper's controller does every 1 ms, none of it twice any more: the emulator "
+             f"{k['emulator']:.0f} k (the external-wrench estimate {k['wrench']:.0f} k: two J^T f products over the "
+             f"constraint rows and two damped 6×6 solves, one of them for the tool's truth port; the measurement "
+             f"{k['measurement']:.0f} k: link statistics, the KRC's commanded pose through the URDF, encoding; the "
+             f"frame, Jacobian, mass matrix and gravity readout and law (5) at each substep), the controller "
+             f"{k['controller']:.0f} k (CartesianImpedance {k['impedance']:.0f} k, most of it KDL's recursive pose and "
+             f"Jacobian over the chain's segments), the executor and Diagnostics {k['executor']:.1f} k, and the Python "
+             f"task loop {k['python']:.0f} k ({10 * k['python']:.0f} k per 10 ms period: the strategy's numpy "
+             f"arithmetic, the command's record conversion, four port reads), which runs at far fewer instructions "
+             f"per clock than MuJoCo.")
+    remedies = ("What would remove more: a closed-form pose and Jacobian of the LWR4+ in place of KDL's solvers "
+                "(CartesianImpedance and the KRC's commanded pose; the numbers would then differ from KDL's in the last "
+                "bits, so the run would change within its tolerances rather than stay bit for bit the same), the "
+                "tool's truth wrench computed only when read, and the task's period in C++ instead of Python.")
+    missed = []
+    if rtf_missed:
+        missed.append(f"the real-time factor {rtf:.1f} misses 28 by "
+                      f"{l['loop_us_per_cycle'] - 1000 / 28:.1f} µs per cycle")
+    if ratio_missed:
+        missed.append(f"stack / bare {ratio:.2f} misses 1.15 by {beyond - budget:.1f} µs per cycle")
+    text += f"\n\nMissed: {' and '.join(missed)}. " + cause + " " + remedies
+    if ratio_missed:
+        text += (f" Even all three would leave the readout, the codec both ways, the impedance law and the "
+                 f"executor, several µs against the {budget:.1f} µs of 1.15: that target is below what a KRC that "
+                 f"sends its frame, Jacobian, mass matrix, gravity and wrench every 1 ms costs on top of bare "
+                 f"MuJoCo, which computes none of them.")
+    return text
 
 
-def instruction_counts() -> str:
-    """bench/instruction_counts.json as a table (callgrind's counts, before and after issue 15), or ""."""
+def _instruction_rows() -> dict:
+    """bench/instruction_counts.json's rows by key ({} if absent)."""
     import json
     from pathlib import Path
 
     path = Path(__file__).with_name("instruction_counts.json")
     if not path.exists():
-        return ""
+        return {}
     ic = json.loads(path.read_text())
-    rows = "\n".join(f"| {what} | {a:.1f} | {b:.1f} | {100 * (b / a - 1):+.0f} % |" for what, a, b in ic["rows"])
-    phys, stack, whole = ic["rows"][0], ic["rows"][2], ic["rows"][4]
+    return {"_": ic, **{r["key"]: r for r in ic["rows"]}}
+
+
+def instruction_counts() -> str:
+    """bench/instruction_counts.json as a table (callgrind's counts before and after this branch's work), or ""."""
+    rows = _instruction_rows()
+    if not rows:
+        return ""
+    ic = rows["_"]
+    table = "\n".join(f"| {r['what']} | {r['before']:.1f} | {r['after']:.1f} | {100 * (r['after'] / r['before'] - 1):+.0f} % |"
+                      for r in ic["rows"])
+    phys, stack, whole = rows["physics"], rows["stack"], rows["whole"]
     return (f"Instruction counts ({ic['date']}, `bench/instruction_counts.json`): {ic['what']}. Before: {ic['before']}; "
-            f"after: {ic['after']}.\n\n| k instructions per cycle | before | after | |\n|---|---|---|---|\n{rows}\n\n"
-            f"In instructions the stack's C++ is {stack[1] / phys[1]:.2f} × the physics before and {stack[2] / phys[2]:.2f} × "
-            f"after, the whole process {whole[1] / phys[1]:.2f} × and {whole[2] / phys[2]:.2f} ×; the wall-clock ratio "
-            f"above adds what instructions do not count: system calls (none per cycle after, over the in-process "
-            f"link), cache misses and the machine's other load.\n")
+            f"after: {ic['after']}.\n\n| k instructions per cycle | before | after | |\n|---|---|---|---|\n{table}\n\n"
+            f"In instructions the stack's C++ is {stack['before'] / phys['before']:.2f} × the physics before and "
+            f"{stack['after'] / phys['after']:.2f} × after, the whole process {whole['before'] / phys['before']:.2f} × and "
+            f"{whole['after'] / phys['after']:.2f} × ({ic['history']}). The wall-clock ratio above adds what instructions "
+            f"do not count: the Python interpreter's and the controller's lower instructions per clock than MuJoCo's "
+            f"vectorised loops, cache misses, and the machine's other load.\n")
 
 
 def targets(r: dict) -> list[tuple[str, str, str, bool]]:
@@ -284,6 +332,16 @@ the executor and the Python task loop. Over loopback UDP the same run costs {l.g
 per cycle. The task layer steps the deployment
 one task period (10 ms) per call; the deployment alone, stepped in 1 ms, 10 ms and 1 s calls, costs
 {st['0.001']:.1f}, {st['0.01']:.1f} and {st['1.0']:.1f} µs per cycle, so {step_note}.
+
+What the cycle no longer does (the instruction table below; the run's `log.csv` and `summary.json` are unchanged,
+opening and closing): the KRC's link statistics are computed once per change of their window, not three times a
+cycle; the FRI codec loads and stores whole words instead of bytes; CartesianImpedance takes the flange pose from its
+Jacobian's pass over the chain instead of a second forward kinematics (the same numbers bit for bit,
+`test_kdl_vs_mujoco`); the wrench estimate's normal equations are solved by Cholesky. CartesianImpedance keeps its
+own pose and Jacobian rather than the KRC's that FRI carries: those are float32 on the wire and MuJoCo's model, the
+paper's law uses the controller's model, and the KRC's Jacobian is what it is checked against (`jacobian_tolerance`).
+The task loop reads one field of FRI's status and of Diagnostics' record each period instead of converting both
+records, and a port keeps its record schema instead of rebuilding it at every read and write.
 
 {lockstep_reading(l)}
 

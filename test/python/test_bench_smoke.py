@@ -154,9 +154,17 @@ def test_the_floor_and_lockstep_readings_follow_the_figures():
     assert floor_reading({"us_per_step": 10.0, "variants": []}).startswith("The old scene was not measured")
     over = {"bare": {"us_per_step": 10.0}, "loop_us_per_cycle": 26.0,
             "per_cycle_us": {"LWRSim": 22.0, "FRI": 3.0, "Diagnostics": 0.1}}
-    assert lockstep_reading(over) == (
+    head, missed = lockstep_reading(over).split("\n\n")
+    assert head == (
         "The stack spends 6.0 µs per cycle beyond the floor's 20.0 µs: the emulator's own work 2.0 µs, the controller "
         "3.0 µs, the executor and the Python task loop 0.9 µs. A ratio of 1.15 leaves 3.0 µs for all of it: the "
         "controller alone (the paper's trajectory generator and Cartesian impedance law, section 1) takes 100% of that.")
+    # 26 us a cycle: a real-time factor of 38.5 meets 28; stack / bare 1.30 misses 1.15, its cause and remedies follow
+    # from bench/instruction_counts.json.
+    assert missed.startswith("Missed: stack / bare 1.30 misses 1.15 by 3.0 µs per cycle. By instructions")
+    assert "the external-wrench estimate" in missed and "What would remove more:" in missed and "real-time" not in missed
+    slow = dict(over, loop_us_per_cycle=40.0, ratio=2.0, rtf_loop=25.0)
+    assert lockstep_reading(slow).split("\n\n")[1].startswith(
+        "Missed: the real-time factor 25.0 misses 28 by 4.3 µs per cycle and stack / bare 2.00 misses 1.15")
     within = dict(over, loop_us_per_cycle=22.5, per_cycle_us={"LWRSim": 21.0, "FRI": 1.0})
     assert lockstep_reading(within).endswith("That is within the 3.0 µs that a ratio of 1.15 leaves.")
