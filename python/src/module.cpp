@@ -13,6 +13,8 @@
 namespace py = pybind11;
 using namespace safedoor;
 
+void bind_door_dynamics(py::module_& m);  // door_dynamics.cpp
+
 namespace {
 
 // C++ that may run for a while (a lifecycle call waits for a cycle to end, step() runs many) runs without the
@@ -365,6 +367,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("fixed_frame", &fixed_frame, py::arg("urdf"), py::arg("parent_link"), py::arg("child_link"),
         "The 4x4 pose of child_link in parent_link, through fixed joints only (components/kinematics' URDF "
         "reading); RuntimeError naming the file otherwise.");
+  bind_door_dynamics(m);
 
   py::class_<PortHandle>(m, "Port")
       .def_property_readonly("name", [](const PortHandle& p) { return p.port->name(); })

@@ -1,7 +1,8 @@
 """The study's tasks on Dask: an embedded LocalCluster of process workers (one per core by default), or an
 existing cluster at a scheduler address (`dask scheduler`, `dask worker` on machines with the project built).
 
-Each task is one whole door opening in a worker process; tasks share nothing. A finished run is saved as it
+Each task is one whole door opening in a worker process; tasks share nothing. Every worker is warmed up as it
+joins (safedoor.study.warm_up: the imports and one short run), so that each task costs its run alone. A finished run is saved as it
 arrives; a worker that dies mid-run has its task rescheduled by the scheduler (up to ALLOWED_FAILURES times,
 then the run becomes an error row), and so is one that a lost scheduler connection cancelled; Ctrl-C
 abandons the runs in flight and keeps every finished one.
@@ -19,6 +20,14 @@ from safedoor.study.runs import COLUMNS, run_task
 
 CONNECT_TIMEOUT_S = 10.0
 ALLOWED_FAILURES = 3   # a task whose workers die this many times is given up (distributed's KilledWorker)
+# The embedded cluster's housekeeping, made rare. By default each worker's event loop wakes every 20 ms (tick),
+# reads its memory every 100 ms, its system monitor every 500 ms and a profiler samples the running task every
+# 10 ms: ~0.03 s of CPU beside each 0.36 s run, which on a machine with a core per worker comes off the runs
+# (bench/bench_study.py measures it). None of it is needed here (no dashboard; memory is small and steady).
+# The nanny processes of distributed already give each worker one BLAS/OpenMP thread (OMP_NUM_THREADS,
+# OPENBLAS_NUM_THREADS, MKL_NUM_THREADS = 1): with a worker per core, no thread pool competes for the cores.
+QUIET_HOUSEKEEPING = {"distributed.admin.tick.interval": "1s", "distributed.admin.system-monitor.interval": "5s",
+                      "distributed.worker.memory.monitor-interval": "1s", "distributed.worker.profile.enabled": False}
 
 
 class SchedulerError(RuntimeError):
@@ -34,12 +43,18 @@ def connect(scheduler: str | None, workers: int):
                      "distributed.worker.daemon": False})
     if scheduler:
         try:
-            return Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
         except (OSError, TimeoutError, ValueError) as e:
             raise SchedulerError(f"--scheduler {scheduler}: not reachable within {CONNECT_TIMEOUT_S:g} s ({e})") from None
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=logging.ERROR)
-    return Client(cluster)
+    else:
+        dask.config.set(QUIET_HOUSEKEEPING)  # the workers' processes inherit it from their nannies
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                               silence_logs=logging.ERROR)
+        client = Client(cluster)
+    from safedoor.study.warm_up import WarmUp
+
+    client.register_plugin(WarmUp(), name="safedoor-warm-up")  # the workers there now, and any that join later
+    return client
 
 
 def close(client) -> None:
@@ -89,7 +104,7 @@ def _killed_row(task: dict, message: str) -> dict:
     row.update({"key": task["key"], "stiffness": task["stiffness"], "damping": task["damping"], "ramp": task["ramp"],
                 "door": d["name"], "hinge": d["hinge"], "width": d["width"], "obstacle_mass": d["obstacle_mass"],
                 "blocked_at": d["blocked_at"], "stop_reason": "error", "diagnostics_level": "",
-                "detail": message, "raised": True, "wall_s": math.nan, "worker": ""})
+                "detail": message, "raised": True, "wall_s": math.nan, "cpu_s": math.nan, "worker": ""})
     return row
 
 

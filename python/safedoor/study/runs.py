@@ -13,7 +13,7 @@ import numpy as np
 
 from safedoor.study.scenarios import Door
 
-# runs.csv, in this order. Wall time and worker are in timings.csv: runs.csv is the same on every cluster.
+# runs.csv, in this order. Wall time, CPU time and worker are in timings.csv: runs.csv is the same on every cluster.
 COLUMNS = ["stiffness", "damping", "ramp", "door", "hinge", "width", "obstacle_mass", "blocked_at", "stop_reason",
            "door_angle_deg", "max_door_angle_deg", "time_to_stop_s", "peak_speed_mps", "peak_speed_1ms_mps",
            "peak_force_z_n", "peak_force_z_1ms_n", "first_contact_force_n", "stop_overshoot_n",
@@ -61,7 +61,7 @@ def run_task(task: dict) -> dict:
     from safedoor.link import DoorScene
     from safedoor.strategy import StrategyParams
 
-    wall0 = time.monotonic()
+    wall0, cpu0 = time.monotonic(), time.thread_time()
     d = task["door"]
     base = {"key": task["key"], "stiffness": task["stiffness"], "damping": task["damping"], "ramp": task["ramp"],
             "door": d["name"], "hinge": d["hinge"], "width": d["width"], "obstacle_mass": d["obstacle_mass"],
@@ -80,5 +80,6 @@ def run_task(task: dict) -> dict:
                "diagnostics_level": "", "detail": f"{type(e).__name__}: {e} ({last.filename}:{last.lineno})",
                "raised": True}
     row["wall_s"] = time.monotonic() - wall0
+    row["cpu_s"] = time.thread_time() - cpu0  # the run's own CPU time (its thread): what a loaded machine leaves alone
     row["worker"] = socket.gethostname()
     return row

@@ -68,6 +68,7 @@ def write_csv(path: Path, rows: list[dict], columns: list[str]) -> None:
 
 
 def write_runs(out: Path, rows: list[dict]) -> None:
-    """runs.csv (the results, the same whatever cluster ran them) and timings.csv (wall time and worker)."""
+    """runs.csv (the results, the same whatever cluster ran them) and timings.csv (wall time, the run's CPU time
+    and worker)."""
     write_csv(Path(out) / "runs.csv", rows, COLUMNS)
-    write_csv(Path(out) / "timings.csv", rows, ["stiffness", "damping", "ramp", "door", "wall_s", "worker"])
+    write_csv(Path(out) / "timings.csv", rows, ["stiffness", "damping", "ramp", "door", "wall_s", "cpu_s", "worker"])
