@@ -8,7 +8,8 @@ the effective mass m of the tool's axis. The sampled loop's characteristic polyn
 
 stable when its three roots lie inside the unit circle. For small K T^2/m this gives B > K T / 2 (the half
 sample of the backward difference eats that much damping) and B < 2 m / T (the damping alone overcorrects
-within one sample), and K below about 4 m / T^2 for any B.
+within one sample), and K below about 4 m / T^2 for any B. The range must hold wherever the door is, so m is
+the lightest the tool's axis gets on the doors the placement supports.
 """
 from __future__ import annotations
 
@@ -17,9 +18,11 @@ import math
 import numpy as np
 
 SAMPLE_TIME_S = 0.001      # the FRI cycle Δι of the controller (deployment/lwr_controller.xml)
-# The tool axis's effective mass on the door: identified from the lockstep simulation's free oscillation
-# (period 2π sqrt(m / K), the same m for K = 1000, 4000 and 16000 N/m on the 0.4 m door).
-TOOL_AXIS_MASS_KG = 13.0
+# The tool axis's effective mass on the door: the arm moving with the door plus the door, from MuJoCo's model of
+# the scene (safedoor/tool_axis_mass.py, scripts/tool_axis_mass.py). 13-14 kg at the motion start of the 0.3 and
+# 0.4 m doors (the ringing identifies 12.9-13.3 kg), 20 kg at the 0.5 m door's; it falls as the door opens, to
+# 4.7 kg on the 0.5 m door at 90 degrees (the lightest over both hinges, widths 0.3-0.5 m, 0-95 degrees).
+TOOL_AXIS_MASS_KG = 4.7
 
 
 def spectral_radius(k: float, b: float, m: float = TOOL_AXIS_MASS_KG, t: float = SAMPLE_TIME_S) -> float:

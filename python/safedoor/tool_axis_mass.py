@@ -106,7 +106,7 @@ class Ringing:
 
 def fit_ringing(t: np.ndarray, v: np.ndarray) -> tuple[float, float, float]:
     """(ω_d, σ, rms residual) of v(t) = c0 + c1 t + e^(-σt) (a cos ω_d t + b sin ω_d t), least squares: the
-    linear coefficients solved for each (ω_d, σ), those two searched on a grid refined around the best."""
+    linear coefficients solved for each (ω_d, σ), those two searched."""
     t, v = np.asarray(t, float) - t[0], np.asarray(v, float)
 
     def residual(w: float, s: float) -> float:
@@ -115,19 +115,21 @@ def fit_ringing(t: np.ndarray, v: np.ndarray) -> tuple[float, float, float]:
         coef, *_ = np.linalg.lstsq(a, v, rcond=None)
         return float(np.sqrt(np.mean((a @ coef - v) ** 2)))
 
+    # A coarse grid for the basin (periods from the window's length down to 20 samples), then a pattern
+    # search: the best of the 3 x 3 neighbours, the steps halved when the centre is best.
     span = t[-1]
-    w_lo, w_hi, s_lo, s_hi = 2 * math.pi / span, 2 * math.pi * len(t) / (8 * span), 0.0, 50.0
-    best = (math.nan, math.nan, math.inf)
-    for _ in range(8):
-        for w in np.linspace(w_lo, w_hi, 41):
-            for s in np.linspace(s_lo, s_hi, 41):
-                r = residual(w, s)
-                if r < best[2]:
-                    best = (w, s, r)
-        dw, ds = (w_hi - w_lo) / 10, (s_hi - s_lo) / 10
-        w_lo, w_hi = max(best[0] - dw, 1e-3), best[0] + dw
-        s_lo, s_hi = max(best[1] - ds, 0.0), best[1] + ds
-    return best
+    grid = [(residual(w, s), w, s) for w in np.linspace(2 * math.pi / span, 2 * math.pi * len(t) / (20 * span), 200)
+            for s in np.linspace(0.0, 50.0, 26)]
+    r, w, s = min(grid)
+    dw, ds = 2 * math.pi * len(t) / (20 * span) / 200, 2.0
+    while dw > 1e-7 * w or ds > 1e-7:
+        r1, w1, s1 = min((residual(w + i * dw, max(s + j * ds, 0.0)), w + i * dw, max(s + j * ds, 0.0))
+                         for i in (-1, 0, 1) for j in (-1, 0, 1))
+        if r1 < r:
+            r, w, s = r1, w1, s1
+        else:
+            dw, ds = dw / 2, ds / 2
+    return w, s, r
 
 
 def ringing(stiffness: float, damping: float, hinge: str = "right", door_width_m: float = 0.4,

@@ -286,7 +286,7 @@ def test_the_summary_reports_its_limits_and_the_console_says_when_one_was_exceed
 @pytest.mark.parametrize("args, message", [
     (["--stiffness", "1e9"], "--stiffness 1e+09: the 1 ms impedance loop"),
     (["--damping", "0"], "--damping 0 with --stiffness 4000: the 1 ms impedance loop"),
-    (["--damping", "40000"], "B must be within (2, 2.6e+04) Ns/m"),
+    (["--damping", "20000"], "B must be within (2, 9.4e+03) Ns/m"),  # diverges late in the 0.5 m door's arc
 ])
 def test_an_unstable_impedance_is_refused_at_the_input(args, message):
     r = open_door(*args)
@@ -319,8 +319,10 @@ def test_the_study_benchmark_prints_throughput_efficiency_and_overhead(tmp_path)
                        timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "runs/s" in r.stdout and "parallel efficiency" in r.stdout and "per-task overhead" in r.stdout
+    assert "s CPU" in r.stdout and "CPU-bound efficiency bound" in r.stdout
     fig = json.loads(out.read_text())
-    assert fig["one"]["runs"] == 1 and fig["many"]["runs"] == 2 and fig["efficiency"] > 0
+    assert fig["one"]["runs"] == 1 and fig["many"]["runs"] == 2 and fig["direct"]["runs"] == 1
+    assert fig["efficiency"] > 0 and fig["one"]["run_cpu_s"] > 0 and 0 < fig["cpu_efficiency"] <= 1.5
 
 
 def test_the_recommended_impedance_keeps_the_promise_on_a_door_the_study_never_ran(tmp_path):
