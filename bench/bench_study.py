@@ -100,13 +100,14 @@ def main() -> None:
     efficiency = many["runs_per_s"] / (a.workers * one["runs_per_s"])
     overhead = (one["wall_s"] / one["runs"]) / direct_s - 1.0
     engine_share = (one["wall_s"] / one["runs"]) / one["task_wall_s"] - 1.0
-    # CPU figures: the run's own CPU in a worker against the same run here, and all the CPU a sweep spends
-    # per run (runs, workers' housekeeping, this process) against the direct run's; with N workers busy on N
-    # cores, the throughput cannot beat N / (that CPU per run), so direct CPU / it bounds the efficiency.
+    # CPU figures: the run's own CPU in a worker against the same run here (under load, CPU time itself varies
+    # by some 10 % with what the other processes do to the caches), and the share of all the CPU a sweep spends
+    # (the runs, the workers' housekeeping, this process's client, scheduler and nannies) that goes into the
+    # runs: with every core busy, the throughput cannot beat that share of the ideal.
     cpu_total = {k: s["run_cpu_s"] + s["worker_other_cpu_s"] + s["main_cpu_s"] for k, s in (("one", one), ("many", many))}
     run_cpu_overhead = one["run_cpu_s"] / d["run_cpu_s"] - 1.0
-    cpu_overhead = cpu_total["one"] / d["run_cpu_s"] - 1.0
-    cpu_efficiency = d["run_cpu_s"] / cpu_total["many"]
+    cpu_overhead = cpu_total["one"] / one["run_cpu_s"] - 1.0
+    cpu_efficiency = many["run_cpu_s"] / cpu_total["many"]
     print(f"study engine, {a.runs} equal lockstep door openings per worker and direct (0.3 m door, no box, K 2000, "
           f"B 300), every process warmed up first; load average before {load0:.2f} on {os.cpu_count()} CPUs")
     print(f"  direct, in one process: {direct_s:.3f} s per run ({d['run_cpu_s']:.3f} s CPU)")
@@ -117,9 +118,9 @@ def main() -> None:
               f"{s['main_cpu_s'] * 1e3:.1f} ms in the client's process)")
     print(f"  wall: parallel efficiency {efficiency:.2f} per core (target >= 0.85); per-task overhead over the direct "
           f"run {100 * overhead:+.1f} % (target <= 5 %), of which outside the run itself {100 * engine_share:+.1f} %")
-    print(f"  CPU: a run in a worker {100 * run_cpu_overhead:+.1f} % against direct; all CPU per run, 1 worker "
-          f"{100 * cpu_overhead:+.1f} % over the direct run; CPU-bound efficiency bound with {a.workers} workers "
-          f"{cpu_efficiency:.2f}")
+    print(f"  CPU: a run in a worker {100 * run_cpu_overhead:+.1f} % against direct; beside each run the engine spends "
+          f"{100 * cpu_overhead:+.1f} % of it with 1 worker; the runs' share of all the CPU of the {a.workers}-worker "
+          f"sweep (the efficiency's bound when the cores are busy) {cpu_efficiency:.2f}")
     write_json(a.json, {"direct_s": direct_s, "direct": d, "one": one, "many": many, "workers": a.workers,
                         "efficiency": efficiency, "overhead": overhead, "engine_share": engine_share,
                         "run_cpu_overhead": run_cpu_overhead, "cpu_overhead": cpu_overhead,

@@ -319,10 +319,10 @@ def test_the_study_benchmark_prints_throughput_efficiency_and_overhead(tmp_path)
                        timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "runs/s" in r.stdout and "parallel efficiency" in r.stdout and "per-task overhead" in r.stdout
-    assert "s CPU" in r.stdout and "CPU-bound efficiency bound" in r.stdout
+    assert "s CPU" in r.stdout and "the runs' share of all the CPU" in r.stdout
     fig = json.loads(out.read_text())
     assert fig["one"]["runs"] == 1 and fig["many"]["runs"] == 2 and fig["direct"]["runs"] == 1
-    assert fig["efficiency"] > 0 and fig["one"]["run_cpu_s"] > 0 and 0 < fig["cpu_efficiency"] <= 1.5
+    assert fig["efficiency"] > 0 and fig["one"]["run_cpu_s"] > 0 and 0 < fig["cpu_efficiency"] < 1
 
 
 def test_the_recommended_impedance_keeps_the_promise_on_a_door_the_study_never_ran(tmp_path):
