@@ -128,7 +128,14 @@ the same run made directly in one process ({st['direct_s']:.3f} s): {100 * st['o
 adds outside the run itself (scheduling, transfer, the durable write of each run), measured against the
 run's own time in the worker: {100 * st.get('engine_share', float('nan')):+.1f} %. The runs are CPU-bound, so any other load on
 the cores comes off the efficiency and into the overhead: both figures are only as good as the machine
-is idle (see the load above).
+is idle (see the load above). Every process is warmed up before its clock starts (the imports and one short
+run, as the engine does for each worker), and the direct runs are as many as each worker's. The CPU line
+depends far less on the load (CPU time still varies by some 10 % with the other processes' use of the
+caches): the run's own CPU time (its thread's) in a worker against the same run here, the CPU the engine
+spends beside each run (the workers' event loops, the client, scheduler and nannies, the durable
+writes), and the runs' share of all the CPU of the {st['workers']}-worker sweep ({st.get('cpu_efficiency', float('nan')):.2f}), which bounds
+the efficiency when every core is busy. The engine keeps distributed's housekeeping rare (its event-loop
+tick, memory and system monitors, profiler): by default they took about 12 % of a core beside 2 busy workers.
 """
 
 
