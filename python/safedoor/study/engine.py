@@ -2,8 +2,8 @@
 existing cluster at a scheduler address (`dask scheduler`, `dask worker` on machines with the project built).
 
 Each task is one whole door opening in a worker process; tasks share nothing. Every worker is warmed up as it
-joins (safedoor.study.warm_up: the imports and one short run), so that each task costs its run alone. A finished run is saved as it
-arrives; a worker that dies mid-run has its task rescheduled by the scheduler (up to ALLOWED_FAILURES times,
+joins (safedoor.study.warm_up: the imports and one short run), so that each task costs its run alone. A finished
+run is saved as it arrives; a worker that dies mid-run has its task rescheduled by the scheduler (up to ALLOWED_FAILURES times,
 then the run becomes an error row), and so is one that a lost scheduler connection cancelled; Ctrl-C
 abandons the runs in flight and keeps every finished one.
 """
@@ -22,8 +22,9 @@ CONNECT_TIMEOUT_S = 10.0
 ALLOWED_FAILURES = 3   # a task whose workers die this many times is given up (distributed's KilledWorker)
 # The embedded cluster's housekeeping, made rare. By default each worker's event loop wakes every 20 ms (tick),
 # reads its memory every 100 ms, its system monitor every 500 ms and a profiler samples the running task every
-# 10 ms: ~0.03 s of CPU beside each 0.36 s run, which on a machine with a core per worker comes off the runs
-# (bench/bench_study.py measures it). None of it is needed here (no dashboard; memory is small and steady).
+# 10 ms: measured (bench/bench_study.py), about 4 % of a core per worker and as much again in the client's process
+# (scheduler, nannies), which with a core per worker comes off the runs; with these, under 1 % and 2 %. None of
+# it is needed here (no dashboard; a run's memory is small and steady).
 # The nanny processes of distributed already give each worker one BLAS/OpenMP thread (OMP_NUM_THREADS,
 # OPENBLAS_NUM_THREADS, MKL_NUM_THREADS = 1): with a worker per core, no thread pool competes for the cores.
 QUIET_HOUSEKEEPING = {"distributed.admin.tick.interval": "1s", "distributed.admin.system-monitor.interval": "5s",

@@ -80,6 +80,6 @@ def run_task(task: dict) -> dict:
                "diagnostics_level": "", "detail": f"{type(e).__name__}: {e} ({last.filename}:{last.lineno})",
                "raised": True}
     row["wall_s"] = time.monotonic() - wall0
-    row["cpu_s"] = time.thread_time() - cpu0  # the run's own CPU time (its thread): what a loaded machine leaves alone
+    row["cpu_s"] = time.thread_time() - cpu0  # the run's own CPU time (its thread): less sensitive to other load
     row["worker"] = socket.gethostname()
     return row
