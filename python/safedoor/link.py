@@ -195,7 +195,7 @@ class Link(ABC):
         level = self._port("Diagnostics", "record").read_field("level")
         if level is None or level < 1:
             return 0, "OK"
-        return level, self.deployment["Diagnostics"].call("message")
+        return int(level), self.deployment["Diagnostics"].call("message")
 
     def fault(self) -> str | None:
         """Diagnostics' message when it reports an error (level 2), else None."""
