@@ -38,23 +38,23 @@ CartesianImpedance::CartesianImpedance(const std::string& name)
 
 CartesianImpedance::~CartesianImpedance() = default;
 
-bool CartesianImpedance::configureHook() {
+Result CartesianImpedance::configureHook() {
   try {
     kinematics_ = std::make_unique<kinematics::LwrKinematics>(urdf_path_, tip_link_);
   } catch (const std::exception& e) {
-    return fail(std::string("cannot load the robot model: ") + e.what());
+    return Result::failure(std::string("cannot load the robot model: ") + e.what());
   }
-  return true;
+  return Result::success();
 }
 
-bool CartesianImpedance::startHook() {
+Result CartesianImpedance::startHook() {
   have_previous_ = false;
   since_sample_s_ = 0.0;
   twist_.setZero();
   joint_velocity_.setZero();
   tool_.setIdentity();
   saturated_cycles_ = 0;
-  return true;
+  return Result::success();
 }
 
 void CartesianImpedance::cleanupHook() { kinematics_.reset(); }

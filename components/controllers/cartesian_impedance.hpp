@@ -26,8 +26,8 @@ class CartesianImpedance : public Component {
   ~CartesianImpedance() override;
 
  protected:
-  bool configureHook() override;
-  bool startHook() override;
+  Result configureHook() override;
+  Result startHook() override;
   void updateHook(const Cycle& cycle) override;
   // In RunTimeError (non-finite joints, Jacobian mismatch) and after stop: zero torque.
   void errorHook(const Cycle& cycle) override;

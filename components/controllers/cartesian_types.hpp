@@ -37,7 +37,8 @@ struct ImpedanceSetpoint {
 };
 
 // Why the command cannot be used (a non-finite value, a negative gain, a tool that is not a rigid
-// transform), or nullptr when it can. No allocation.
+// transform), or nullptr when it can. A static text rather than a Result: the trajectory generator
+// calls it in its cycle, which must not allocate (docs/runtime.md); RecordCheck below is the Result.
 inline const char* command_problem(const CartesianCommand& c) noexcept {
   if (!c.velocity.allFinite() || !c.stiffness.allFinite() || !c.damping.allFinite() ||
       !c.force.allFinite() || !c.tool.matrix().allFinite() || !std::isfinite(c.segment_time_s))

@@ -24,13 +24,13 @@ TrajectoryGenerator::TrajectoryGenerator(const std::string& name) : Component(na
   add_port(watchdog_out_);
 }
 
-bool TrajectoryGenerator::startHook() {
+Result TrajectoryGenerator::startHook() {
   have_command_ = false;
   have_desired_ = false;
   since_sample_s_ = 0.0;
   command_ = CartesianCommand{};
   setpoint_ = ImpedanceSetpoint{};
-  return true;
+  return Result::success();
 }
 
 void TrajectoryGenerator::updateHook(const Cycle& cycle) { run(cycle, false); }

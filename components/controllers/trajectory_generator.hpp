@@ -31,7 +31,7 @@ class TrajectoryGenerator : public Component {
   explicit TrajectoryGenerator(const std::string& name);
 
  protected:
-  bool startHook() override;
+  Result startHook() override;
   void updateHook(const Cycle& cycle) override;
   // In RunTimeError (a refused command) the generator holds: D stops, the impedance stays.
   void errorHook(const Cycle& cycle) override;

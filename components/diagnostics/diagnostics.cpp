@@ -37,20 +37,20 @@ void Diagnostics::reset_peaks() {
   record_.min_quality = 3;
 }
 
-bool Diagnostics::configureHook() {
+Result Diagnostics::configureHook() {
   if (activity() && activity()->kind() != ActivityKind::Periodic)
-    return fail("Diagnostics needs a PeriodicActivity (50 ms is usual), not a " +
-                std::string(to_string(activity()->kind())));
-  return true;
+    return Result::failure("Diagnostics needs a PeriodicActivity (50 ms is usual), not a " +
+                           std::string(to_string(activity()->kind())));
+  return Result::success();
 }
 
-bool Diagnostics::startHook() {
+Result Diagnostics::startHook() {
   record_ = DiagnosticsRecord{};
   record_.min_quality = 3;
   record_.peak_force_z_n = -INFINITY;
   seen_command_mode_ = false;
   std::snprintf(message_, sizeof message_, "OK");
-  return true;
+  return Result::success();
 }
 
 void Diagnostics::raise(Level level, const char* fmt, ...) noexcept {

@@ -22,8 +22,8 @@ class Diagnostics : public Component {
   void reset_peaks();
 
  protected:
-  bool configureHook() override;
-  bool startHook() override;
+  Result configureHook() override;
+  Result startHook() override;
   void updateHook(const Cycle& cycle) override;
 
  private:

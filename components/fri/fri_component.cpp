@@ -101,19 +101,19 @@ FRIComponent::FRIComponent(const std::string& name) : Component(name) {
 
 std::string FRIComponent::handshake_outcome() const { return outcome_text(requester_.outcome()); }
 
-bool FRIComponent::configureHook() {
+Result FRIComponent::configureHook() {
   cleanupHook();
   try {
     krc_allowed_ = UdpAddress::resolve(krc_host_.empty() ? "0.0.0.0" : krc_host_, krc_port_);
   } catch (const std::exception& e) {
-    return fail(std::string("krc_host/krc_port: ") + e.what());
+    return Result::failure(std::string("krc_host/krc_port: ") + e.what());
   }
   link_ = make_datagram_link(parse_link_kind(link_kind_));
   try {
     link_->bind(local_host_, local_port_);
   } catch (const std::exception& e) {
     link_.reset();
-    return fail(e.what());
+    return Result::failure(e.what());
   }
   std::snprintf(endpoint_, sizeof endpoint_, "%s:%u", local_host_.c_str(),
                 static_cast<unsigned>(link_->local_port()));
@@ -125,10 +125,10 @@ bool FRIComponent::configureHook() {
   requester_ = RemoteModeRequester{};
   krl_out_ = KrlData{};
   send_seq_ = 0;
-  return true;
+  return Result::success();
 }
 
-bool FRIComponent::startHook() {
+Result FRIComponent::startHook() {
   // Whatever queued while stopped is old; worse, a full socket buffer keeps the oldest datagrams
   // and drops the new ones. Answer only what arrives from now on.
   link_->discard_waiting();
@@ -138,7 +138,7 @@ bool FRIComponent::startHook() {
   has_previous_ = false;
   has_accepted_ = false;
   velocity_.setZero();
-  return true;
+  return Result::success();
 }
 
 void FRIComponent::cleanupHook() {

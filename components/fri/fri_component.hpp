@@ -63,8 +63,8 @@ class FRIComponent : public Component {
   const FriStatus& status() const noexcept { return status_; }
 
  protected:
-  bool configureHook() override;
-  bool startHook() override;
+  Result configureHook() override;
+  Result startHook() override;
   void updateHook(const Cycle& cycle) override;
   void errorHook(const Cycle& cycle) override;
   void cleanupHook() override;

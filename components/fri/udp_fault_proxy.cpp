@@ -110,12 +110,13 @@ Result UdpFaultProxy::set_fault(const std::string& name, const Value& value) {
   return Result::success();
 }
 
-bool UdpFaultProxy::configureHook() {
+Result UdpFaultProxy::configureHook() {
   if (const Activity* a = activity()) {
     if (a->kind() != ActivityKind::EventDriven || a->spec().timeout_s <= 0.0)
-      return fail("UdpFaultProxy needs an event-driven activity (FileDescriptorActivity) with a Timeout, "
-                  "the resolution of its delays; it has a " + std::string(to_string(a->kind())) +
-                  (a->kind() == ActivityKind::EventDriven ? " without a Timeout" : ""));
+      return Result::failure(
+          "UdpFaultProxy needs an event-driven activity (FileDescriptorActivity) with a Timeout, "
+          "the resolution of its delays; it has a " + std::string(to_string(a->kind())) +
+          (a->kind() == ActivityKind::EventDriven ? " without a Timeout" : ""));
   }
   cleanupHook();
   krc_socket_ = make_datagram_link(parse_link_kind(link_kind_));
@@ -127,7 +128,7 @@ bool UdpFaultProxy::configureHook() {
   } catch (const std::exception& e) {
     krc_socket_.reset();
     remote_socket_.reset();
-    return fail(e.what());
+    return Result::failure(e.what());
   }
   for (DatagramLink* l : {krc_socket_.get(), remote_socket_.get()}) {
     if (l->wake_fd() >= 0) add_event_fd(l->wake_fd());
@@ -137,16 +138,16 @@ bool UdpFaultProxy::configureHook() {
   rng_.seed(static_cast<std::uint64_t>(seed_));
   unit_.reset();
   stats_.setZero();
-  return true;
+  return Result::success();
 }
 
-bool UdpFaultProxy::startHook() {
+Result UdpFaultProxy::startHook() {
   // What queued while stopped belongs to a session that is over.
   krc_socket_->discard_waiting();
   remote_socket_->discard_waiting();
   for (Slot& s : slots_) s.use = Slot::Use::Free;
   krc_ = UdpAddress{};
-  return true;
+  return Result::success();
 }
 
 void UdpFaultProxy::cleanupHook() {

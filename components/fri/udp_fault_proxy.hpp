@@ -74,8 +74,8 @@ class UdpFaultProxy : public Component {
   Result set_fault(const std::string& name, const Value& value);
 
  protected:
-  bool configureHook() override;
-  bool startHook() override;
+  Result configureHook() override;
+  Result startHook() override;
   void updateHook(const Cycle& cycle) override;
   void cleanupHook() override;
 

@@ -153,24 +153,26 @@ LWRSim::~LWRSim() = default;
 
 bool LWRSim::real_time() const noexcept { return activity() && activity()->threaded(); }
 
-bool LWRSim::configureHook() {
+Result LWRSim::configureHook() {
   if (const Activity* a = activity()) {
     if (a->kind() != ActivityKind::Periodic)
-      return fail("LWRSim is the FRI clock: it needs a PeriodicActivity, not a " + std::string(to_string(a->kind())));
+      return Result::failure("LWRSim is the FRI clock: it needs a PeriodicActivity, not a " +
+                             std::string(to_string(a->kind())));
     if (std::abs(a->spec().period_s - fri_period_s_) > 1e-9)
-      return fail("the activity's Period " + std::to_string(a->spec().period_s) + " s differs from fri_period_s " +
-                  std::to_string(fri_period_s_) + " s");
+      return Result::failure("the activity's Period " + std::to_string(a->spec().period_s) +
+                             " s differs from fri_period_s " + std::to_string(fri_period_s_) + " s");
   }
   const double n = fri_period_s_ / timestep_s_;
   substeps_ = static_cast<int>(std::lround(n));
   if (substeps_ < 1 || std::abs(substeps_ * timestep_s_ - fri_period_s_) > 1e-9)
-    return fail("fri_period_s " + std::to_string(fri_period_s_) + " s is not a whole number of timestep_s " +
-                std::to_string(timestep_s_) + " s");
+    return Result::failure("fri_period_s " + std::to_string(fri_period_s_) + " s is not a whole number of timestep_s " +
+                           std::to_string(timestep_s_) + " s");
   scheme_ = control_mode_ == "position" ? fri::ControlScheme::Position : fri::ControlScheme::JntImp;
-  return configure_physics() && configure_link();
+  if (Result r = configure_physics(); !r) return r;
+  return configure_link();
 }
 
-bool LWRSim::configure_physics() {
+Result LWRSim::configure_physics() {
   physics_.reset();
   SceneConfig c;
   c.scene = scene_;
@@ -192,7 +194,7 @@ bool LWRSim::configure_physics() {
   } catch (const std::exception& e) {
     kinematics_.reset();
     physics_.reset();
-    return fail(e.what());
+    return Result::failure(e.what());
   }
   law_limits_.torque_nm = torque_limits_;
   law_limits_.max_omega_h = max_omega_h_;
@@ -202,8 +204,8 @@ bool LWRSim::configure_physics() {
     const int nq = physics_->model()->nq;
     physics_.reset();
     kinematics_.reset();
-    return fail("the scene has " + std::to_string(nq) + " qpos values; sceneState holds at most " +
-                std::to_string(kSceneStateMaxQpos));
+    return Result::failure("the scene has " + std::to_string(nq) + " qpos values; sceneState holds at most " +
+                           std::to_string(kSceneStateMaxQpos));
   }
   scene_state_ = SceneState{};
   scene_state_.nq = physics_->model()->nq;
@@ -211,10 +213,10 @@ bool LWRSim::configure_physics() {
   warnings_at_start_ = physics_->warnings();
   rng_.seed(static_cast<std::mt19937::result_type>(seed_));
   noise_.reset();
-  return true;
+  return Result::success();
 }
 
-bool LWRSim::configure_link() {
+Result LWRSim::configure_link() {
   link_ = fri::make_datagram_link(fri::parse_link_kind(link_kind_));
   try {
     link_->bind(local_host_, local_port_);
@@ -222,7 +224,7 @@ bool LWRSim::configure_link() {
   } catch (const std::exception& e) {
     link_.reset();
     physics_.reset();
-    return fail(e.what());
+    return Result::failure(e.what());
   }
 
   fri::LinkQualityMonitor::Config q;
@@ -236,10 +238,10 @@ bool LWRSim::configure_link() {
   event_[0] = '\0';
   send_seq_ = 0;
   last_refl_ = 0;
-  return true;
+  return Result::success();
 }
 
-bool LWRSim::startHook() {
+Result LWRSim::startHook() {
   // What queued while stopped answers measurements long gone; a new FRI session starts clean.
   link_->discard_waiting();
   quality_.reset();
@@ -248,7 +250,7 @@ bool LWRSim::startHook() {
   peer_.reset(remote_);
   have_command_ = false;
   hold_here();
-  return true;
+  return Result::success();
 }
 
 void LWRSim::cleanupHook() {

@@ -91,8 +91,8 @@ class LWRSim : public Component {
   std::string last_event() const;  // the last refusal that ended command mode, in words
 
  protected:
-  bool configureHook() override;
-  bool startHook() override;
+  Result configureHook() override;
+  Result startHook() override;
   void updateHook(const Cycle& cycle) override;
   void cleanupHook() override;
 
@@ -100,8 +100,8 @@ class LWRSim : public Component {
   static constexpr int kMaxDatagramsPerCycle = 64;
   using RxBuffer = std::array<std::uint8_t, 2048>;  // > any FRI datagram: oversize is seen whole
 
-  bool configure_physics();
-  bool configure_link();
+  Result configure_physics();
+  Result configure_link();
   bool drain() noexcept;  // true: the measurement in flight was answered in time
   bool plausible_torque(const JointVector& tau) const noexcept;  // within the limits, no jump
   void on_transition(fri::KrcTransition t) noexcept;

@@ -50,17 +50,13 @@ void Component::error(const char* why) noexcept {
   state_.compare_exchange_strong(expected, TaskState::RunTimeError, std::memory_order_acq_rel);
 }
 
-bool Component::fail(const std::string& why) {
-  refusal_ = why;
-  return false;
-}
-
-bool Component::run_hook(bool (Component::*hook)(), std::string& why) {
-  refusal_.clear();
+// The hook's own refusal as it is, or its exception as a refusal that leaves the component in Exception.
+Result Component::run_hook(Result (Component::*hook)()) {
+  std::string why;
   try {
-    if ((this->*hook)()) return true;
-    why = refusal_.empty() ? "the hook returned false" : refusal_;
-    return false;
+    Result r = (this->*hook)();
+    if (!r && r.message.empty()) r.message = "the hook refused without a reason";
+    return r;
   } catch (const std::exception& e) {
     why = e.what();
   } catch (...) {
@@ -68,11 +64,10 @@ bool Component::run_hook(bool (Component::*hook)(), std::string& why) {
   }
   set_message(("exception: " + why).c_str());
   state_.store(TaskState::Exception, std::memory_order_release);
-  why = "exception: " + why;
-  return false;
+  return Result::failure("exception: " + why);
 }
 
-Result Component::enter(TaskState ok1, TaskState ok2, TaskState to, const char* verb, bool (Component::*hook)()) {
+Result Component::enter(TaskState ok1, TaskState ok2, TaskState to, const char* verb, Result (Component::*hook)()) {
   std::lock_guard<std::mutex> lock(host_mutex_);
   TaskState from = state();
   if (from != ok1 && from != ok2) {
@@ -80,10 +75,7 @@ Result Component::enter(TaskState ok1, TaskState ok2, TaskState to, const char* 
     if (from == TaskState::Exception) why += " (" + message() + "); call cleanup() first";
     return Result::failure(why);
   }
-  std::string why;
-  if (!run_hook(hook, why)) {
-    return Result::failure(name_ + ": " + verb + " refused: " + why);
-  }
+  if (Result r = run_hook(hook); !r) return Result::failure(name_ + ": " + verb + " refused: " + r.message);
   state_.store(to, std::memory_order_release);
   if (to == TaskState::Running || to == TaskState::Stopped) set_message("");
   return Result::success();

@@ -1,6 +1,7 @@
-// The component base, after RTT's TaskCore: a lifecycle of virtual hooks that return bool, and an
-// interface (properties, ports, operations) declared in the constructor. Unlike RTT, every refused
-// transition says why, and a hook that throws leaves the component in Exception with the message kept.
+// The component base, after RTT's TaskCore: a lifecycle of virtual hooks, and an interface (properties,
+// ports, operations) declared in the constructor. Unlike RTT, configureHook and startHook return a
+// Result, so a refusal carries its reason, and a hook that throws leaves the component in Exception with
+// the message kept.
 //
 // Lifecycle: PreOperational -configure-> Stopped -start-> Running -stop-> Stopped -cleanup-> PreOperational.
 // Running -error()-> RunTimeError -recover()-> Running. A throwing hook -> Exception -cleanup-> PreOperational.
@@ -80,8 +81,9 @@ class Component {
   const std::vector<int>& event_fds() const { return event_fds_; }
 
  protected:
-  virtual bool configureHook() { return true; }
-  virtual bool startHook() { return true; }
+  // `return Result::failure("why");` refuses the transition with that reason.
+  virtual Result configureHook() { return Result::success(); }
+  virtual Result startHook() { return Result::success(); }
   virtual void updateHook(const Cycle&) {}
   virtual void errorHook(const Cycle&) {}
   virtual void stopHook() {}
@@ -89,8 +91,6 @@ class Component {
 
   // From inside updateHook: enter RunTimeError with a reason. No allocation (the text is truncated at 255).
   void error(const char* why) noexcept;
-  // From a hook that returns false: `return fail("why");`.
-  bool fail(const std::string& why);
   // Runs this component's slave activities now (at most once per cycle), in `cycle`: a master that
   // knows its clock better than its activity does (FRI: the KRC's) passes it on.
   void run_slaves(const Cycle& cycle) noexcept;
@@ -131,8 +131,8 @@ class Component {
   void add_operation_base(Operation op);
   PropertyBase* settable_property(const std::string& name, Result& why) const;
   void set_message(const char* text) noexcept;
-  Result enter(TaskState from_ok1, TaskState from_ok2, TaskState to, const char* verb, bool (Component::*hook)());
-  bool run_hook(bool (Component::*hook)(), std::string& why);
+  Result enter(TaskState from_ok1, TaskState from_ok2, TaskState to, const char* verb, Result (Component::*hook)());
+  Result run_hook(Result (Component::*hook)());
   void run_pending_operation() noexcept;
 
   std::string name_;
@@ -150,7 +150,6 @@ class Component {
   // Message buffer: written by the component's thread, read by the host (sequence-checked copy).
   std::atomic<uint32_t> message_seq_{0};
   char message_[256] = {};
-  std::string refusal_;  // host-side reason of the last refused transition
   mutable std::mutex host_mutex_;  // serialises host-side lifecycle calls and direct operation calls
 
   // Operation mailbox: the caller posts, the component's thread runs it between cycles.

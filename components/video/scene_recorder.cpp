@@ -14,16 +14,16 @@ SceneRecorder::SceneRecorder(const std::string& name) : Component(name) {
   add_port(recorded_);
 }
 
-bool SceneRecorder::configureHook() {
-  if (path_.empty()) return fail("path: no file to write the recording to");
+Result SceneRecorder::configureHook() {
+  if (path_.empty()) return Result::failure("path: no file to write the recording to");
   std::FILE* f = std::fopen(path_.c_str(), "w");  // refused here, before the run, not at its end
-  if (!f) return fail("path " + path_ + ": cannot write (" + std::strerror(errno) + ")");
+  if (!f) return Result::failure("path " + path_ + ": cannot write (" + std::strerror(errno) + ")");
   std::fclose(f);
   rows_.assign(static_cast<std::size_t>(capacity_) * kRow, 0.0);
   count_ = nq_ = 0;
   dropped_ = 0;
   recorded_.write(0);
-  return true;
+  return Result::success();
 }
 
 void SceneRecorder::updateHook(const Cycle& cycle) {

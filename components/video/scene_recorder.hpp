@@ -22,7 +22,7 @@ class SceneRecorder : public Component {
   explicit SceneRecorder(const std::string& name);
 
  protected:
-  bool configureHook() override;
+  Result configureHook() override;
   void updateHook(const Cycle& cycle) override;
   void stopHook() override;
   void cleanupHook() override;

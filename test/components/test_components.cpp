@@ -24,11 +24,11 @@ double Counter::reset() { return count_ = start_value_; }
 
 double Counter::add(double n) { return count_ += n; }
 
-bool Counter::configureHook() {
-  if (refuse_configure_) return fail("refuse_configure is set");
+Result Counter::configureHook() {
+  if (refuse_configure_) return Result::failure("refuse_configure is set");
   count_ = start_value_;
   error_cycles_ = 0;
-  return true;
+  return Result::success();
 }
 
 void Counter::updateHook(const Cycle& cycle) {

@@ -15,7 +15,7 @@ class Counter : public Component {
   double add(double n);
 
  protected:
-  bool configureHook() override;
+  Result configureHook() override;
   void updateHook(const Cycle& cycle) override;
   void errorHook(const Cycle& cycle) override;
   void cleanupHook() override;

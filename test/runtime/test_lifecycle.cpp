@@ -10,17 +10,23 @@ class Hooks : public Component {
  public:
   explicit Hooks(const std::string& n) : Component(n) {}
   bool refuse_start = false;
+  bool refuse_configure_silently = false;
   bool throw_configure = false;
   int configured = 0, started = 0, stopped = 0, cleaned = 0, updates = 0, errors = 0;
   void raise_error() { error("sensor lost"); }
 
  protected:
-  bool configureHook() override {
+  Result configureHook() override {
     if (throw_configure) throw std::runtime_error("bad file");
+    if (refuse_configure_silently) return Result::failure("");
     ++configured;
-    return true;
+    return Result::success();
   }
-  bool startHook() override { return refuse_start ? fail("not homed") : (++started, true); }
+  Result startHook() override {
+    if (refuse_start) return Result::failure("not homed");
+    ++started;
+    return Result::success();
+  }
   void updateHook(const Cycle&) override { ++updates; }
   void errorHook(const Cycle&) override { ++errors; }
   void stopHook() override { ++stopped; }
@@ -67,8 +73,16 @@ TEST(Lifecycle, HookRefusalKeepsStateAndGivesReason) {
   ASSERT_TRUE(c.configure());
   Result r = c.start();
   EXPECT_FALSE(r);
-  EXPECT_NE(r.message.find("not homed"), std::string::npos) << r.message;
+  EXPECT_EQ(r.message, "arm: start refused: not homed");
   EXPECT_EQ(c.state(), TaskState::Stopped);
+}
+
+TEST(Lifecycle, AHookRefusalWithoutAReasonSaysSo) {
+  Hooks c("arm");
+  c.refuse_configure_silently = true;
+  Result r = c.configure();
+  EXPECT_EQ(r.message, "arm: configure refused: the hook refused without a reason");
+  EXPECT_EQ(c.state(), TaskState::PreOperational);
 }
 
 TEST(Lifecycle, ReconfigureFromStoppedIsAllowed) {
