@@ -18,10 +18,9 @@ std::string join(const std::vector<std::string>& v) {
 
 // Whether an XML simple type fits a property type (Orocos is strict here, and so are we).
 bool type_fits(const std::string& prop_type, const std::string& xml_type) {
-  static const std::set<std::string> ints = {"short", "long", "llong", "ushort", "ulong", "ullong", "octet"};
-  if (prop_type == "bool") return xml_type == "boolean";
-  if (prop_type == "int") return ints.count(xml_type) != 0;
-  if (prop_type == "double") return xml_type == "double" || xml_type == "float";
+  if (prop_type == "bool") return kCpfBoolTypes.count(xml_type) != 0;
+  if (prop_type == "int") return kCpfIntTypes.count(xml_type) != 0;
+  if (prop_type == "double") return kCpfRealTypes.count(xml_type) != 0;
   if (prop_type == "string") return xml_type == "string";
   return xml_type == "array";  // vectors and matrices
 }
@@ -72,6 +71,17 @@ std::vector<std::string> names_of(const Items& items, Name name) {
   return out;
 }
 
+// The Orocos packages an Import may name, each with the component types of this project it stands for
+// (RCPRG's lwr_fri holds FRIComponent and FRIDiagnostics, lwr_impedance_controller the Cartesian
+// impedance chain, lwr_simulation the simulated arm); "safedoor" is the whole project. Every one is built
+// in, so an Import of one does nothing; docs/runtime.md lists them.
+const std::map<std::string, std::vector<std::string>> kModules = {
+    {"lwr_fri", {"FRIComponent", "Diagnostics"}},
+    {"lwr_impedance_controller", {"TrajectoryGenerator", "CartesianImpedance"}},
+    {"lwr_simulation", {"LWRSim"}},
+    {"safedoor", {}},
+};
+
 struct Endpoint {
   std::size_t component;
   PortBase* port;
@@ -86,6 +96,25 @@ class DeploymentLoader {
  public:
   DeploymentLoader(std::string path, std::vector<Problem>& problems)
       : path_(std::move(path)), problems_(problems), spec_(read_deployment_file(path_, problems_)) {}
+
+  // Imports: each names a module this build holds.
+  void check_imports() {
+    auto& factory = ComponentFactory::instance();
+    for (const ImportSpec& i : spec_.imports) {
+      auto m = kModules.find(i.module);
+      if (m == kModules.end()) {
+        problem(i.where, "unknown module '" + i.module + "': every component is built in, and an Import names one " +
+                             "of the modules that hold them " +
+                             known_names(names_of(kModules, [](const auto& e) { return e.first; }), i.module));
+        continue;
+      }
+      for (const std::string& type : m->second)
+        if (!factory.has(type)) {
+          problem(i.where, "module '" + i.module + "' is not in this build (no component type " + type + ")");
+          break;
+        }
+    }
+  }
 
   // Components: unique names, known types; construction declares their interface and nothing more.
   void build() {
@@ -270,6 +299,12 @@ class DeploymentLoader {
                              ", write it as " + xml_type_for(prop->type_name()));
         continue;
       }
+      int64_t n = 0;
+      if (kCpfUnsignedTypes.count(p.xml_type) && detail::parse_int(p.text, n).ok && n < 0) {
+        problem(p.where, "property '" + p.name + "': '" + p.text + "' is negative, but its type " + p.xml_type +
+                             " is unsigned");
+        continue;
+      }
       std::string text = p.text;
       if (p.is_array) {
         text.clear();
@@ -296,6 +331,7 @@ std::unique_ptr<Deployment> Deployment::load(const std::string& path, const std:
                                              RunMode mode) {
   std::vector<Problem> problems;
   DeploymentLoader loader(path, problems);
+  loader.check_imports();
   loader.build();
   loader.apply_properties(overrides);
   loader.resolve_connections();

@@ -1,5 +1,6 @@
 // What a deployment file says, before anything is created: plain data with the source line of each item.
 #pragma once
+#include <set>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,13 @@ struct ComponentSpec {
   bool auto_start = false;
 };
 
+// An Orocos package named by <simple name="Import">: every component is built in, so the deployer only
+// checks that the module is one of those it stands for (deployment.cpp).
+struct ImportSpec {
+  std::string module;
+  SourceLocation where;
+};
+
 struct ConnPolicySpec {
   std::string name;  // the connection it applies to
   ConnPolicy policy;
@@ -58,7 +66,12 @@ struct ConnPolicySpec {
 struct DeploymentSpec {
   std::vector<ComponentSpec> components;
   std::vector<ConnPolicySpec> policies;
+  std::vector<ImportSpec> imports;
 };
+
+// The cpf value types of an integer, a boolean and a real number: RTT 1's names (short, long, boolean, ...)
+// and RTT 2's (int, uint, bool, ...). The unsigned ones take no negative value.
+extern const std::set<std::string> kCpfIntTypes, kCpfUnsignedTypes, kCpfBoolTypes, kCpfRealTypes;
 
 // Reads a cpf deployment file and its includes. Every problem found is appended to `problems`;
 // reading goes on after a problem so that all of them are reported at once.

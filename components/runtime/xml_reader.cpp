@@ -1,5 +1,7 @@
 // The Orocos cpf reader: <properties> with components as <struct name="Instance" type="Type">,
-// ConnPolicy structs named after their connection, and <simple name="Include"> of other files.
+// ConnPolicy structs named after their connection, <simple name="Include"> of other files, and RTT's
+// <simple name="Import"> (kept for the deployer to check) and <simple name="Path"> (nothing to do: no
+// module is loaded from disk). Value types and activity types are RTT 1's and RTT 2's names.
 // A struct of an instance already declared (in this file or an included one), with the same type and
 // nothing but Properties, amends it: its properties replace or add to the first declaration's. So a
 // file that includes others can adjust them (door_sim.xml picks the in-process FRI link that way).
@@ -10,6 +12,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "runtime/deployment_spec.hpp"
@@ -20,6 +23,12 @@ namespace safedoor {
 namespace fs = std::filesystem;
 using tinyxml2::XMLElement;
 
+const std::set<std::string> kCpfIntTypes = {"short", "ushort", "long", "ulong", "llong", "ullong", "octet",
+                                             "int", "uint"};
+const std::set<std::string> kCpfUnsignedTypes = {"ushort", "ulong", "ullong", "octet", "uint"};
+const std::set<std::string> kCpfBoolTypes = {"boolean", "bool"};
+const std::set<std::string> kCpfRealTypes = {"double", "float"};
+
 std::string Problem::text() const {
   // Line 0: not a place in a file (a missing file, or a --set option).
   std::string out = where.file + (where.line > 0 ? ":" + std::to_string(where.line) : "") + ": ";
@@ -29,7 +38,32 @@ std::string Problem::text() const {
 
 namespace {
 
-const std::set<std::string> kIntTypes = {"short", "long", "llong", "ushort", "ulong", "ullong", "octet"};
+std::set<std::string> united(std::set<std::string> a, const std::set<std::string>& b) {
+  a.insert(b.begin(), b.end());
+  return a;
+}
+
+// The activity types of RTT 1 and RTT 2 (and this project's EventDrivenActivity), as this runtime's kinds.
+// RTT 1's NonPreemptibleActivity and SimulationActivity are periodic (the run mode picks the clock: simulated
+// in lockstep); SequentialActivity runs when triggered, as an event-driven one does, though here in a thread
+// of its own rather than the triggering one. "Activity" is periodic with a Period above 0 and event-driven
+// without one, as RTT 2 has it (read_activity).
+const std::map<std::string, ActivityKind> kActivityTypes = {
+    {"PeriodicActivity", ActivityKind::Periodic},        {"NonPreemptibleActivity", ActivityKind::Periodic},
+    {"SimulationActivity", ActivityKind::Periodic},      {"Activity", ActivityKind::EventDriven},
+    {"NonPeriodicActivity", ActivityKind::EventDriven},  {"EventDrivenActivity", ActivityKind::EventDriven},
+    {"FileDescriptorActivity", ActivityKind::EventDriven}, {"SequentialActivity", ActivityKind::EventDriven},
+    {"SlaveActivity", ActivityKind::Slave}};
+
+// RTT's transport ids (ConnPolicy.transport); 0 is the in-process one, the only one here.
+const char* transport_name(int64_t id) {
+  switch (id) {
+    case 1: return " (CORBA)";
+    case 2: return " (POSIX message queues)";
+    case 3: return " (ROS)";
+    default: return "";
+  }
+}
 
 std::string attr(const XMLElement* e, const char* name) {
   const char* v = e->Attribute(name);
@@ -125,6 +159,21 @@ class Reader {
     return simple_value(e, out);
   }
 
+  // An integer simple: any integer type, a number, not negative when the type is unsigned.
+  bool int_value(const XMLElement* e, const char* what, int64_t& n) {
+    std::string text;
+    if (!simple_of(e, kCpfIntTypes, what, text)) return false;
+    if (Result r = detail::parse_int(text, n); !r) {
+      problem(e, r.message);
+      return false;
+    }
+    if (n < 0 && kCpfUnsignedTypes.count(attr(e, "type"))) {
+      problem(e, "'" + text + "' is negative, but its type " + attr(e, "type") + " is unsigned");
+      return false;
+    }
+    return true;
+  }
+
   void read_top(const XMLElement* e) {
     std::string name = attr(e, "name"), type = attr(e, "type");
     if (is(e, "simple") && name == "Include") {
@@ -137,9 +186,16 @@ class Reader {
       file_ = saved;
       return;
     }
+    if (is(e, "simple") && (name == "Import" || name == "Path")) {
+      std::string value;
+      if (!simple_of(e, {"string"}, name == "Import" ? "a module name" : "a search path", value)) return;
+      if (name == "Import") spec_.imports.push_back({value, loc(e)});
+      return;  // Path: where RTT would look for the modules; these are built in
+    }
     if (is(e, "description")) return;
     if (!is(e, "struct")) {
-      problem(e, "unexpected element at the top level (expected a component struct, a ConnPolicy or an Include)");
+      problem(e, "unexpected element at the top level (expected a component struct, a ConnPolicy, an Include, "
+                 "an Import or a Path)");
       return;
     }
     if (name.empty()) {
@@ -159,20 +215,27 @@ class Reader {
       if (is(f, "description")) continue;
       std::string field = attr(f, "name"), text;
       if (field == "type") {
-        if (!simple_of(f, {"short", "long", "string"}, "a connection type", text)) continue;
+        if (!simple_of(f, united(kCpfIntTypes, {"string"}), "a connection type", text)) continue;
         if (text == "0" || text == "DATA") p.policy.type = ConnType::Data;
         else if (text == "1" || text == "BUFFER") p.policy.type = ConnType::Buffer;
         else if (text == "2" || text == "CIRCULAR_BUFFER") p.policy.type = ConnType::CircularBuffer;
         else problem(f, "unknown connection type '" + text + "' (0 DATA, 1 BUFFER, 2 CIRCULAR_BUFFER)");
       } else if (field == "size") {
-        if (!simple_of(f, kIntTypes, "a buffer size", text)) continue;
+        size_given = true;  // refused or not: one problem about it is enough
         int64_t n = 0;
-        if (Result r = detail::parse_int(text, n); !r) problem(f, r.message);
-        else if (n < 1 || n > 1000000) problem(f, "buffer size " + text + " is out of range [1, 1000000]");
+        if (!int_value(f, "a buffer size", n)) continue;
+        if (n < 1 || n > 1000000) problem(f, "buffer size " + std::to_string(n) + " is out of range [1, 1000000]");
         else p.policy.size = static_cast<std::size_t>(n);
-        size_given = true;
+      } else if (field == "transport") {
+        int64_t n = 0;
+        if (!int_value(f, "a transport id", n)) continue;
+        if (n != 0)
+          problem(f, "transport " + std::to_string(n) + transport_name(n) +
+                         " is not available: every connection here is in-process (transport 0)");
+      } else if (field == "name_id") {
+        simple_of(f, {"string"}, "a stream name", text);  // names a stream of another transport: none here
       } else {
-        problem(f, "unknown ConnPolicy field '" + field + "' (supported: type, size)");
+        problem(f, "unknown ConnPolicy field '" + field + "' (supported: type, size, transport, name_id)");
       }
     }
     if (p.policy.type != ConnType::Data && !size_given) problem(e, "a buffered connection needs a size");
@@ -191,7 +254,7 @@ class Reader {
       else if (field == "Properties" && is(f, "struct")) read_properties(f, c);
       else if (field == "Ports" && is(f, "struct")) read_ports(f, c);
       else if (field == "AutoConf" || field == "AutoStart") {
-        if (!simple_of(f, {"boolean"}, field.c_str(), text)) continue;
+        if (!simple_of(f, kCpfBoolTypes, field.c_str(), text)) continue;
         bool b = false;
         if (Result r = detail::parse_bool(text, b); !r) problem(f, r.message);
         (field == "AutoConf" ? c.auto_conf : c.auto_start) = b;
@@ -234,16 +297,15 @@ class Reader {
     ActivitySpec& a = c.activity;
     c.has_activity = true;
     c.activity_where = loc(e);
-    if (type == "PeriodicActivity" || type == "Activity") a.kind = ActivityKind::Periodic;
-    else if (type == "EventDrivenActivity" || type == "FileDescriptorActivity" || type == "NonPeriodicActivity")
-      a.kind = ActivityKind::EventDriven;
-    else if (type == "SlaveActivity") a.kind = ActivityKind::Slave;
-    else {
-      problem(e, "unknown activity type '" + type +
-                     "' (PeriodicActivity, Activity, EventDrivenActivity, FileDescriptorActivity, SlaveActivity)");
+    auto known = kActivityTypes.find(type);
+    if (known == kActivityTypes.end()) {
+      std::string names;
+      for (const auto& [n, kind] : kActivityTypes) names += (names.empty() ? "" : ", ") + n;
+      problem(e, "unknown activity type '" + type + "' (" + names + ")");
       c.has_activity = false;
       return;
     }
+    a.kind = known->second;
     bool period_given = false;
     for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
       if (is(f, "description")) continue;
@@ -260,27 +322,23 @@ class Reader {
           if (d < 0 || d > 10.0 || (a.kind == ActivityKind::Periodic && d <= 0))
             problem(f, "period " + text + " s is out of range (0, 10]");
           a.period_s = d;
-          if (type == "Activity" && d == 0) a.kind = ActivityKind::EventDriven;
+          if (type == "Activity" && d > 0) a.kind = ActivityKind::Periodic;
         } else {
           if (d < 0 || d > 3600) problem(f, "timeout " + text + " s is out of range [0, 3600]");
           a.timeout_s = d;
         }
       } else if (field == "Priority" || field == "CpuAffinity") {
-        if (!simple_of(f, kIntTypes, field.c_str(), text)) continue;
         int64_t n = 0;
-        if (Result r = detail::parse_int(text, n); !r) {
-          problem(f, r.message);
-          continue;
-        }
+        if (!int_value(f, field.c_str(), n)) continue;
         if (field == "Priority") {
-          if (n < 0 || n > 99) problem(f, "priority " + text + " is out of range [0, 99]");
+          if (n < 0 || n > 99) problem(f, "priority " + std::to_string(n) + " is out of range [0, 99]");
           a.priority = static_cast<int>(n);
         } else {
-          if (n < -1 || n > 1023) problem(f, "CPU " + text + " is out of range [-1, 1023]");
+          if (n < -1 || n > 1023) problem(f, "CPU " + std::to_string(n) + " is out of range [-1, 1023]");
           a.cpu = static_cast<int>(n);
         }
       } else if (field == "Scheduler") {
-        if (!simple_of(f, {"string", "long", "short"}, "a scheduler", text)) continue;
+        if (!simple_of(f, united(kCpfIntTypes, {"string"}), "a scheduler", text)) continue;
         if (text == "ORO_SCHED_RT" || text == "1") a.scheduler = "ORO_SCHED_RT";
         else if (text == "ORO_SCHED_OTHER" || text == "0") a.scheduler = "ORO_SCHED_OTHER";
         else problem(f, "unknown scheduler '" + text + "' (ORO_SCHED_RT or ORO_SCHED_OTHER)");
@@ -316,7 +374,10 @@ class Reader {
         for (const XMLElement* item = f->FirstChildElement(); item; item = item->NextSiblingElement()) {
           if (is(item, "description")) continue;
           std::string text;
-          if (!simple_of(item, {"double", "float", "long", "short"}, "an array element", text)) { ok = false; continue; }
+          if (!simple_of(item, united(kCpfRealTypes, kCpfIntTypes), "an array element", text)) {
+            ok = false;
+            continue;
+          }
           p.items.push_back(text);
         }
         if (!ok) continue;

@@ -9,9 +9,10 @@ from pathlib import Path
 import pytest
 
 import safedoor
-from conftest import DEPLOYMENT, ROOT
+from conftest import BIN, DEPLOYMENT, ROOT, one_line_error
 
 SCHEMA = ROOT / "docs" / "deployment.xsd"
+OROCOS_LWR = ROOT / "test" / "deployment" / "orocos_lwr.xml"  # after RCPRG's lwr_bringup/lwr.xml
 
 
 def validate(path) -> subprocess.CompletedProcess:
@@ -21,7 +22,7 @@ def validate(path) -> subprocess.CompletedProcess:
                           timeout=30)
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "deployment").glob("*.xml")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted((ROOT / "deployment").glob("*.xml")) + [OROCOS_LWR], ids=lambda p: p.name)
 def test_validates_against_the_deployment_schema(path):
     r = validate(path)
     assert r.returncode == 0, r.stderr
@@ -58,7 +59,8 @@ FILES = sorted(p.name for p in DEPLOYMENT.glob("*.xml"))
 VALUES = ["", "x", "nan", "inf", "-inf", "-1", "0", "1e309", "99999999999999999999", "0x10", " ", "&amp;", "&lt;",
           "Include", "FRI", "LWRSim", "struct", "simple", "double", "long", "string", "boolean", "array",
           "PropertyBag", "Activity", "Properties", "Ports", "SlaveActivity", "PeriodicActivity", "ConnPolicy",
-          "door_sim.xml", "lwr_sim.xml", "missing.xml", "../deployment/lwr_sim.xml", "/dev/null", "a" * 100]
+          "door_sim.xml", "lwr_sim.xml", "missing.xml", "../deployment/lwr_sim.xml", "/dev/null", "a" * 100,
+          "Import", "Path", "lwr_fri", "int", "uint", "bool", "NonPeriodicActivity", "transport", "name_id", "3"]
 
 
 @pytest.fixture(scope="module")
@@ -131,3 +133,59 @@ def test_an_include_with_an_overlong_name_is_refused_naming_file_and_line(tmp_pa
     bad.write_text('<?xml version="1.0"?>\n<properties>\n  <simple name="Include" type="string"><value>'
                    + "a" * 300 + "</value></simple>\n</properties>\n")
     _load_contract(bad)
+
+
+# A file written for Orocos (Imports, a Path, RTT 2 type names, an RTT 1 NonPeriodicActivity, ConnPolicy
+# transport and name_id) loads and runs; what RTT has and this project does not is refused in one line.
+
+def test_an_orocos_file_loads_with_its_rtt_names():
+    with safedoor.Deployment.load(OROCOS_LWR) as d:
+        assert d.components == ["FRI", "TrajectoryGenerator", "CartesianImpedance", "Diagnostics"]
+        assert d["FRI"].activity_kind == "EventDrivenActivity"  # NonPeriodicActivity
+        assert d["Diagnostics"].activity_kind == "PeriodicActivity"
+        assert d["TrajectoryGenerator"].activity_kind == "SlaveActivity"
+        assert d["FRI"].properties["local_port"] == 49938  # an RTT 2 int
+        assert d["TrajectoryGenerator"].properties["compliant_follow_measured"] is True  # an RTT 2 bool
+        policy = {c["name"]: (c["policy"], c["size"]) for c in d.connections}
+        assert policy["est_ext_tcp_ft"][0] == "DATA"  # transport 0, with a name_id
+        assert policy["tool_wrench"] == ("CIRCULAR_BUFFER", 128)  # a uint size
+        assert policy["tool_twist"] == ("CIRCULAR_BUFFER", 128)
+
+
+def test_an_orocos_file_configures_and_starts():
+    with safedoor.Deployment.load(OROCOS_LWR, {"FRI.local_port": 0}) as d:
+        d.apply_auto()
+        assert {n: d[n].state for n in d.components} == dict.fromkeys(d.components, "Running")
+
+
+def _line_of(text: str, needle: str) -> int:
+    return next(i for i, line in enumerate(text.splitlines(), 1) if needle in line)
+
+
+@pytest.mark.parametrize("old, new, at, message", [
+    ('<simple name="transport" type="int"><value>0</value>', '<simple name="transport" type="int"><value>3</value>',
+     'name="transport" type="int"', '<simple name="transport" type="int">: transport 3 (ROS) is not available'),
+    ('<simple name="Import" type="string"><value>lwr_fri</value>',
+     '<simple name="Import" type="string"><value>rtt_rosnode</value>', "rtt_rosnode",
+     '<simple name="Import" type="string">: unknown module \'rtt_rosnode\': every component is built in'),
+    ('<simple name="krc_port" type="uint"><value>0</value>', '<simple name="krc_port" type="uint"><value>-1</value>',
+     'name="krc_port"', '<simple name="krc_port" type="uint">: property \'krc_port\': \'-1\' is negative, but its '
+     "type uint is unsigned"),
+], ids=["ros-transport", "unknown-import", "negative-uint"])
+def test_what_this_project_lacks_is_refused_in_one_line_naming_file_and_line(tmp_path, old, new, at, message):
+    text = OROCOS_LWR.read_text()
+    assert old in text
+    bad = tmp_path / "orocos_lwr.xml"
+    bad.write_text(text.replace(old, new, 1))
+    where = f"{bad}:{_line_of(bad.read_text(), at)}: "
+    one_line_error([str(BIN / "safedoor-deploy"), str(bad), "--lockstep", "--duration", "0.01"], where + message)
+
+
+def test_an_rtt_component_type_name_is_refused_with_the_nearest_of_ours(tmp_path):
+    bad = tmp_path / "orocos_lwr.xml"
+    bad.write_text(OROCOS_LWR.read_text().replace('type="FRIComponent"', 'type="lwr_fri::FRIComponent"', 1))
+    line = _line_of(bad.read_text(), "lwr_fri::FRIComponent")
+    with pytest.raises(safedoor.DeploymentError) as e:
+        safedoor.Deployment.load(bad)
+    assert (f'{bad}:{line}: <struct name="FRI" type="lwr_fri::FRIComponent">: unknown component type '
+            "'lwr_fri::FRIComponent' (did you mean 'FRIComponent'?") in e.value.problems[0]

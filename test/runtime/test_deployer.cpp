@@ -36,6 +36,18 @@ const std::string kPeriodic =
     "      <simple name=\"Period\" type=\"double\"><value>0.001</value></simple>\n"
     "    </struct>\n";
 
+// A ConnPolicy for connection `name` (4 lines) whose transport is `id`, an integer of `type`.
+std::string policy(const std::string& name, const std::string& type, const std::string& id) {
+  return "  <struct name=\"" + name + "\" type=\"ConnPolicy\">\n"
+         "    <simple name=\"type\" type=\"short\"><value>0</value></simple>\n"
+         "    <simple name=\"transport\" type=\"" + type + "\"><value>" + id + "</value></simple>\n"
+         "  </struct>\n";
+}
+std::string count_to(const std::string& connection) {
+  return "    <struct name=\"Ports\" type=\"PropertyBag\">\n      <simple name=\"count\" type=\"string\"><value>" +
+         connection + "</value></simple>\n    </struct>\n";
+}
+
 std::vector<std::string> problems_of(const fs::path& file, const std::vector<Override>& overrides = {}) {
   try {
     Deployment::load(file.string(), overrides, RunMode::Lockstep);
@@ -166,12 +178,87 @@ INSTANTIATE_TEST_SUITE_P(Table, DeployerRejects, ::testing::Values(
     Malformed{"simple without value", H + counter("C", "    <simple name=\"AutoConf\" type=\"boolean\"></simple>\n") + T, 3, "a <simple> needs a <value>"},
     Malformed{"bad ConnPolicy", H + "  <struct name=\"x\" type=\"ConnPolicy\">\n    <simple name=\"type\" type=\"short\"><value>7</value></simple>\n  </struct>\n" + T, 3, "unknown connection type '7'"},
     Malformed{"policy for nothing", H + "  <struct name=\"x\" type=\"ConnPolicy\">\n  </struct>\n" + T, 2, "names no connection"},
-    Malformed{"unclosed attribute", H + "  <struct name=\"C type=\"Counter\">\n  </struct>\n" + T, 2, "XML is not well-formed"}),
+    Malformed{"unclosed attribute", H + "  <struct name=\"C type=\"Counter\">\n  </struct>\n" + T, 2, "XML is not well-formed"},
+    // Orocos files: what RTT has and this project does not is refused by name.
+    Malformed{"unknown Import", H + "  <simple name=\"Import\" type=\"string\"><value>rtt_rosnode</value></simple>\n" + T, 2,
+              "<simple name=\"Import\" type=\"string\">: unknown module 'rtt_rosnode': every component is built in"},
+    Malformed{"Import not a string", H + "  <simple name=\"Import\" type=\"long\"><value>3</value></simple>\n" + T, 2,
+              "wrong value type 'long' for a module name (expected string)"},
+    Malformed{"ROS transport", H + policy("x", "short", "3") + counter("C", kPeriodic + count_to("x")) + T, 4,
+              "<simple name=\"transport\" type=\"short\">: transport 3 (ROS) is not available"},
+    Malformed{"CORBA transport", H + policy("x", "int", "1") + counter("C", kPeriodic + count_to("x")) + T, 4,
+              "transport 1 (CORBA) is not available"},
+    Malformed{"unknown transport", H + policy("x", "int", "9") + counter("C", kPeriodic + count_to("x")) + T, 4,
+              "transport 9 is not available"},
+    Malformed{"unknown ConnPolicy field", H + "  <struct name=\"x\" type=\"ConnPolicy\">\n    <simple name=\"lock_policy\" type=\"int\"><value>2</value></simple>\n  </struct>\n" + counter("C", kPeriodic + count_to("x")) + T, 3,
+              "unknown ConnPolicy field 'lock_policy' (supported: type, size, transport, name_id)"},
+    Malformed{"negative unsigned size", H + "  <struct name=\"x\" type=\"ConnPolicy\">\n    <simple name=\"type\" type=\"int\"><value>1</value></simple>\n    <simple name=\"size\" type=\"uint\"><value>-4</value></simple>\n  </struct>\n" + counter("C", kPeriodic + count_to("x")) + T, 4,
+              "'-4' is negative, but its type uint is unsigned"},
+    Malformed{"negative unsigned property", H + counter("C", kPeriodic + "    <struct name=\"Properties\" type=\"PropertyBag\">\n      <simple name=\"step\" type=\"ulong\"><value>-1</value></simple>\n    </struct>\n") + T, 7,
+              "property 'step': '-1' is negative, but its type ulong is unsigned"},
+    Malformed{"RTT 1 periodic activity without a Period", H + counter("C", "    <struct name=\"Activity\" type=\"NonPreemptibleActivity\">\n    </struct>\n") + T, 3,
+              "a periodic activity needs a Period"}),
     [](const ::testing::TestParamInfo<Malformed>& info) {
       std::string n = info.param.what;
       for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
       return n;
     });
+
+// A file as Orocos users write them: Path and Import, RTT 2's type names beside RTT 1's, RTT 1's and
+// RTT 2's activity types, and a ConnPolicy with transport 0 and a name_id.
+TEST(Deployer, ReadsTheNamesOfRtt1AndRtt2) {
+  auto activity = [](const std::string& type, const std::string& period) {
+    return "    <struct name=\"Activity\" type=\"" + type + "\">\n" +
+           (period.empty() ? "" : "      <simple name=\"Period\" type=\"double\"><value>" + period + "</value></simple>\n") +
+           "      <simple name=\"Priority\" type=\"int\"><value>5</value></simple>\n    </struct>\n";
+  };
+  const std::string properties =
+      "    <simple name=\"AutoConf\" type=\"bool\"><value>1</value></simple>\n"
+      "    <struct name=\"Properties\" type=\"PropertyBag\">\n"
+      "      <simple name=\"step\" type=\"int\"><value>3</value></simple>\n"
+      "      <simple name=\"start_value\" type=\"float\"><value>2</value></simple>\n"
+      "      <simple name=\"refuse_configure\" type=\"bool\"><value>0</value></simple>\n"
+      "      <struct name=\"direction\" type=\"array\">\n"
+      "        <simple type=\"int\"><value>0</value></simple>\n"
+      "        <simple type=\"uint\"><value>1</value></simple>\n"
+      "        <simple type=\"double\"><value>0</value></simple>\n"
+      "      </struct>\n"
+      "    </struct>\n";
+  fs::path dir = write_files({{"orocos.xml",
+      "<properties>\n"
+      "  <simple name=\"Path\" type=\"string\"><value>/opt/orocos/lib/orocos</value></simple>\n"
+      "  <simple name=\"Import\" type=\"string\"><value>safedoor</value></simple>\n"
+      "  <struct name=\"counts\" type=\"ConnPolicy\">\n"
+      "    <simple name=\"type\" type=\"int\"><value>1</value></simple>\n"
+      "    <simple name=\"size\" type=\"uint\"><value>4</value></simple>\n"
+      "    <simple name=\"transport\" type=\"int\"><value>0</value></simple>\n"
+      "    <simple name=\"name_id\" type=\"string\"><value>/counts</value></simple>\n"
+      "  </struct>\n" +
+      counter("NonPeriodic", activity("NonPeriodicActivity", "") + properties + count_to("counts")) +
+      counter("Sequential", activity("SequentialActivity", "")) +
+      counter("ActivityWithoutPeriod", activity("Activity", "")) +
+      counter("ActivityWithPeriod", activity("Activity", "0.01")) +
+      counter("NonPreemptible", activity("NonPreemptibleActivity", "0.001")) +
+      counter("Simulation", activity("SimulationActivity", "0.001")) +
+      "</properties>\n"}});
+  auto d = Deployment::load((dir / "orocos.xml").string(), {}, RunMode::Lockstep);
+  auto kind = [&d](const char* name) { return d->find(name)->activity()->kind(); };
+  EXPECT_EQ(kind("NonPeriodic"), ActivityKind::EventDriven);
+  EXPECT_EQ(kind("Sequential"), ActivityKind::EventDriven);
+  EXPECT_EQ(kind("ActivityWithoutPeriod"), ActivityKind::EventDriven);
+  EXPECT_EQ(kind("ActivityWithPeriod"), ActivityKind::Periodic);
+  EXPECT_EQ(kind("NonPreemptible"), ActivityKind::Periodic);
+  EXPECT_EQ(kind("Simulation"), ActivityKind::Periodic);
+  EXPECT_EQ(d->find("NonPeriodic")->activity()->spec().priority, 5);
+  Component* c = d->find("NonPeriodic");
+  EXPECT_EQ(c->property("step")->get_text(), "3");
+  EXPECT_EQ(c->property("start_value")->get_text(), "2");
+  EXPECT_EQ(c->property("direction")->get_text(), "0 1 0");
+  EXPECT_TRUE(d->spec_of("NonPeriodic")->auto_conf);
+  ASSERT_EQ(d->connections().size(), 1u);
+  EXPECT_EQ(d->connections()[0].policy.type, ConnType::Buffer);
+  EXPECT_EQ(d->connections()[0].policy.size, 4u);
+}
 
 TEST(Deployer, EveryProblemIsReportedAtOnce) {
   fs::path dir = write_files({{"bad.xml", H + "  <struct name=\"A\" type=\"Nope\">\n  </struct>\n" +
