@@ -182,6 +182,9 @@ INSTANTIATE_TEST_SUITE_P(Table, DeployerRejects, ::testing::Values(
     // Orocos files: what RTT has and this project does not is refused by name.
     Malformed{"unknown Import", H + "  <simple name=\"Import\" type=\"string\"><value>rtt_rosnode</value></simple>\n" + T, 2,
               "<simple name=\"Import\" type=\"string\">: unknown module 'rtt_rosnode': every component is built in"},
+    // This binary registers the sample components only: lwr_fri's are not in it.
+    Malformed{"Import of a module not built", H + "  <simple name=\"Import\" type=\"string\"><value>lwr_fri</value></simple>\n" + T, 2,
+              "module 'lwr_fri' is not in this build (no component type FRIComponent)"},
     Malformed{"Import not a string", H + "  <simple name=\"Import\" type=\"long\"><value>3</value></simple>\n" + T, 2,
               "wrong value type 'long' for a module name (expected string)"},
     Malformed{"ROS transport", H + policy("x", "short", "3") + counter("C", kPeriodic + count_to("x")) + T, 4,
