@@ -39,9 +39,9 @@ void SceneRecorder::updateHook(const Cycle& cycle) {
   recorded_.write(++count_);
 }
 
-bool SceneRecorder::write_file(std::string& why) const {
+Result SceneRecorder::write_file() const {
   std::FILE* f = std::fopen(path_.c_str(), "w");
-  if (!f) return (why = path_ + ": " + std::strerror(errno)), false;
+  if (!f) return Result::failure(path_ + ": " + std::strerror(errno));
   std::fprintf(f, "# SceneRecorder %s: %d samples, %lld dropped (capacity %d)\nt_s", name().c_str(), count_,
                static_cast<long long>(dropped_), capacity_);
   for (int i = 0; i < nq_; ++i) std::fprintf(f, ",qpos%d", i);
@@ -53,13 +53,12 @@ bool SceneRecorder::write_file(std::string& why) const {
     std::fputc('\n', f);
   }
   const bool ok = std::ferror(f) == 0;
-  if (std::fclose(f) != 0 || !ok) return (why = path_ + ": write failed"), false;
-  return true;
+  if (std::fclose(f) != 0 || !ok) return Result::failure(path_ + ": write failed");
+  return Result::success();
 }
 
 void SceneRecorder::stopHook() {
-  std::string why;
-  if (!write_file(why)) std::fprintf(stderr, "SceneRecorder %s: %s\n", name().c_str(), why.c_str());
+  if (Result r = write_file(); !r) std::fprintf(stderr, "SceneRecorder %s: %s\n", name().c_str(), r.message.c_str());
 }
 
 void SceneRecorder::cleanupHook() {

@@ -29,7 +29,7 @@ class SceneRecorder : public Component {
 
  private:
   static constexpr int kRow = 1 + sim::kSceneStateMaxQpos;  // time, then qpos
-  bool write_file(std::string& why) const;
+  Result write_file() const;
 
   std::string path_;
   int capacity_ = 30000;
