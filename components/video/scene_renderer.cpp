@@ -46,15 +46,17 @@ const std::vector<std::string>& camera_names() {
   return names;
 }
 
-std::string osmesa_problem() {
+Result osmesa_available() {
   OSMesaContext gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
-  if (!gl) return "OSMesa cannot create a context";
+  if (!gl) return Result::failure("OSMesa cannot create a context");
   std::vector<unsigned char> pixels(16 * 16 * 4);
-  std::string why;
-  if (!OSMesaMakeCurrent(gl, pixels.data(), GL_UNSIGNED_BYTE, 16, 16)) why = "OSMesa cannot make a context current";
-  else if (!glGetString(GL_VERSION)) why = "OSMesa gives no OpenGL version";
+  Result r = Result::success();
+  if (!OSMesaMakeCurrent(gl, pixels.data(), GL_UNSIGNED_BYTE, 16, 16))
+    r = Result::failure("OSMesa cannot make a context current");
+  else if (!glGetString(GL_VERSION))
+    r = Result::failure("OSMesa gives no OpenGL version");
   OSMesaDestroyContext(gl);
-  return why;
+  return r;
 }
 
 struct SceneRenderer::Impl {

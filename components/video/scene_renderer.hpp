@@ -9,6 +9,7 @@
 #pragma once
 
 #include "lwr_sim/door_scene.hpp"
+#include "runtime/result.hpp"
 
 #include <memory>
 #include <string>
@@ -28,9 +29,9 @@ struct OverlayText {
 // the box; "side": from the hinge side, level with the counter.
 const std::vector<std::string>& camera_names();
 
-// Why no OSMesa context can be made in this process, or "" when one can: checked before a run that is to
-// be rendered, so that it is refused at once rather than after the run.
-std::string osmesa_problem();
+// Whether an OSMesa context can be made in this process, or why not: checked before a run that is to be
+// rendered, so that it is refused at once rather than after the run.
+Result osmesa_available();
 
 class SceneRenderer {
  public:

@@ -44,7 +44,8 @@ std::unique_ptr<SceneRenderer> make(const std::string& hinge, double door_width_
 PYBIND11_MODULE(_render, m) {
   m.doc() = "Offscreen pictures of the door scene at recorded configurations (MuJoCo 2.2 in OSMesa)";
   m.def("camera_names", &safedoor::video::camera_names, "the fixed views: front, top, side");
-  m.def("osmesa_problem", &safedoor::video::osmesa_problem, "why no OSMesa context can be made, or ''");
+  m.def("osmesa_problem", [] { return safedoor::video::osmesa_available().message; },
+        "why no OSMesa context can be made, or ''");
   py::class_<SceneRenderer>(m, "SceneRenderer")
       .def(py::init(&make), py::arg("hinge"), py::arg("door_width_m"), py::arg("obstacle_mass_kg"),
            py::arg("blocked_at_deg"), py::arg("models_dir"), py::arg("width"), py::arg("height"),
