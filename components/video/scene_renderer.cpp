@@ -1,6 +1,8 @@
 #include "video/scene_renderer.hpp"
 
+#define GL_GLEXT_PROTOTYPES  // glBindFramebuffer, glBlitFramebuffer: exported by libOSMesa
 #include <GL/osmesa.h>
+#include <GL/glext.h>
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -21,6 +23,10 @@ constexpr double kArrowAsideM = 0.075;
 constexpr double kWallBehindHingeM = 0.45;
 constexpr double kWallBesideHingeM = 1.6;
 constexpr float kWallRgba[4] = {0.78f, 0.8f, 0.84f, 1.0f};
+// The light's shadow map, in texels a side. MuJoCo's default, 4096, draws 16.7 M depth texels a frame, half
+// of a frame's time in llvmpipe; at 1024 the shadows of the arm and the door differ from it in about 0.02 %
+// of a 960x540 picture's pixels (bench/bench_video.py).
+constexpr int kShadowMapTexels = 1024;
 
 struct View {
   double lookat[3];
@@ -69,7 +75,7 @@ struct SceneRenderer::Impl {
   mjrContext context;
   sim::DoorLayout layout;
   int tcp_site = -1, hinge_qpos = -1;
-  std::vector<unsigned char> rgb_up;  // rows from the bottom, as OpenGL reads them
+  std::vector<unsigned char> rgba_up;  // rows from the bottom, as OpenGL reads them
   bool gl_resources = false;
 
   ~Impl() {
@@ -135,12 +141,33 @@ struct SceneRenderer::Impl {
     mjv_initGeom(scene.geoms + scene.ngeom++, mjGEOM_BOX, side_size, side_pos, mat, kWallRgba);
   }
 
+  // The framebuffer pictures are read from: MuJoCo's multisampled one resolved into its plain one
+  // (offFBO_r), or the plain one itself without multisampling. Left bound for drawing and reading, so that
+  // the overlay is drawn on the resolved picture: text and its box are pixel-aligned, multisampling would
+  // only multiply their cost.
+  void resolve() {
+    if (context.offSamples > 0) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, context.offFBO);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, context.offFBO_r);
+      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, context.offFBO_r);
+    }
+  }
+
+  // RGB rows from the top into `out`. RGBA is what llvmpipe reads without converting.
   void read(unsigned char* out) {
-    const mjrRect viewport = {0, 0, width, height};
-    mjr_readPixels(rgb_up.data(), nullptr, viewport, &context);
-    const std::size_t row = static_cast<std::size_t>(width) * 3;
-    for (int y = 0; y < height; ++y)
-      std::memcpy(out + static_cast<std::size_t>(y) * row, rgb_up.data() + static_cast<std::size_t>(height - 1 - y) * row, row);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba_up.data());
+    glBindFramebuffer(GL_FRAMEBUFFER, context.offFBO);  // where mjr_render draws
+    const std::size_t w = static_cast<std::size_t>(width);
+    for (int y = 0; y < height; ++y) {
+      const unsigned char* src = rgba_up.data() + static_cast<std::size_t>(height - 1 - y) * w * 4;
+      unsigned char* dst = out + static_cast<std::size_t>(y) * w * 3;
+      for (std::size_t x = 0; x < w; ++x, src += 4, dst += 3) {
+        dst[0] = src[0];
+        dst[1] = src[1];
+        dst[2] = src[2];
+      }
+    }
   }
 };
 
@@ -159,6 +186,7 @@ SceneRenderer::SceneRenderer(const sim::DoorSceneParams& scene, const std::strin
   r.model->vis.global.offwidth = width;
   r.model->vis.global.offheight = height;
   r.model->vis.quality.offsamples = samples;
+  r.model->vis.quality.shadowsize = kShadowMapTexels;
   // Softer than MuJoCo's defaults under the scene's light from above: surfaces facing up stay below white.
   for (int i = 0; i < 3; ++i) {
     r.model->vis.headlight.ambient[i] = 0.3f;
@@ -170,7 +198,7 @@ SceneRenderer::SceneRenderer(const sim::DoorSceneParams& scene, const std::strin
   r.tcp_site = mj_name2id(r.model, mjOBJ_SITE, sim::kTcpSite);
   const int hinge = mj_name2id(r.model, mjOBJ_JOINT, sim::kHingeJoint);
   r.hinge_qpos = hinge >= 0 ? r.model->jnt_qposadr[hinge] : -1;
-  r.rgb_up.resize(static_cast<std::size_t>(width) * height * 3);
+  r.rgba_up.resize(static_cast<std::size_t>(width) * height * 4);
   r.window.resize(static_cast<std::size_t>(width) * height * 4);
 
   r.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
@@ -217,6 +245,7 @@ void SceneRenderer::render(const double* qpos, int nq, const std::string& camera
   const mjrRect viewport = {0, 0, r.width, r.height};
   mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
   mjr_render(viewport, &r.scene, &r.context);
+  r.resolve();
   for (const OverlayText& t : overlay)
     mjr_overlay(mjFONT_NORMAL, t.corner, viewport, t.left.c_str(), t.right.empty() ? nullptr : t.right.c_str(),
                 &r.context);
@@ -231,6 +260,7 @@ void SceneRenderer::segment(const double* qpos, int nq, const std::string& camer
   mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
   mjr_render(viewport, &r.scene, &r.context);
   r.scene.flags[mjRND_SEGMENT] = r.scene.flags[mjRND_IDCOLOR] = 0;
+  r.resolve();
   std::vector<unsigned char> rgb(static_cast<std::size_t>(r.width) * r.height * 3);
   r.read(rgb.data());
   // IDCOLOR: the colour is (index of the scene geom) + 1, little-endian in r, g, b.
