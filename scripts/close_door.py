@@ -5,11 +5,15 @@ force from F_0, stop when it reaches F_l (the frame holds the door) or on a stal
     python scripts/close_door.py [--start-angle DEG] [--hinge right|left] [--door-width M] [--obstacle-mass KG]
         [--v-max M/S] [--f-brake N] [--f-limit N] [--stiffness N/M] [--damping NS/M] [--period S] [--ramp S]
         [--max-time S] [--realtime] [--seed N] [--out DIR]
+        [--video FILE.mp4|.gif [--fps 25] [--video-size 960x540] [--camera front|top|side] [--still FILE.png]
+         [--still-at a|b|c]]
 
 The door starts open at --start-angle (default 90 deg). --obstacle-mass puts a box behind the door, in the
 closing sweep (met at 45 deg; none by default). stop_reason is "closed" when the motion ends with the door
 within 1 deg of the frame, else "force", "stall", "timeout" or "error". With --out: summary.json, log.csv
-and forces_velocities.png. Bad options: one line on stderr, exit status 2.
+and forces_velocities.png. With --video the run is rendered after it ends (safedoor/video.py), as by
+open_door.py; the still's events are the closing's (b: the push passes F_0). Bad options: one line on stderr,
+exit status 2.
 """
 from __future__ import annotations
 
@@ -18,7 +22,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
 
-from safedoor.door_cli import LogFile, door_parser, prepare_out, print_summary, run_options, write_outputs  # noqa: E402
+from safedoor import video  # noqa: E402
+from safedoor.door_cli import (LogFile, door_parser, prepare_out, print_summary, run_options, run_params,  # noqa: E402
+                               scene_recording, video_options, write_outputs, write_video)
 from safedoor.door_task import run_door_closing  # noqa: E402
 
 PROG = "close_door.py"
@@ -27,23 +33,27 @@ PROG = "close_door.py"
 def parse(argv):
     p = door_parser(PROG, __doc__.split("\n\n")[0], skip=("--blocked-at",),
                     defaults={"--start-angle": 90.0, "--obstacle-mass": 0.0})
+    video.add_options(p, still_of="the closing")
     a = p.parse_args(argv)
     opts = run_options(PROG, a, argv, obstacle_side="closing")
     prepare_out(PROG, a.out)
-    return a, opts
+    return a, opts, video_options(PROG, a)
 
 
 def main(argv=None) -> int:
-    a, opts = parse(argv)
+    a, opts, vo = parse(argv)
+    opts.record_scene = scene_recording(vo)
     log = LogFile(a.out)
     try:
         result = run_door_closing(opts, progress=lambda line: print(line, file=sys.stderr, flush=True),
                                   on_row=log.on_row)
     finally:
         log.close()
-    write_outputs(a.out, result, vars(a), f"closing from {a.start_angle:g} deg: {a.hinge} hinge, {a.door_width} m "
-                                          f"door, box {a.obstacle_mass} kg behind it")
+    write_outputs(a.out, result, run_params(a), f"closing from {a.start_angle:g} deg: {a.hinge} hinge, "
+                                                f"{a.door_width} m door, box {a.obstacle_mass} kg behind it")
     print_summary(result.summary, a.out)
+    if vo and not write_video(PROG, vo, opts.scene, opts.record_scene, [video.Segment.of(result, opts.params)]):
+        return 1
     return 1 if result.summary["stop_reason"] == "error" else 0
 
 

@@ -5,6 +5,8 @@ simulation, each cycle with its own parameter set.
     python scripts/door_cycles.py [--cycles N] [--campaign FILE.toml] [--start-angle DEG] [--hinge right|left]
         [--door-width M] [--obstacle-mass KG] [--v-max M/S] [--f-brake N] [--f-limit N] [--stiffness N/M]
         [--damping NS/M] [--period S] [--ramp S] [--max-time S] [--realtime] [--seed N] [--out DIR]
+        [--video FILE.mp4|.gif [--fps 25] [--video-size 960x540] [--camera front|top|side] [--still FILE.png]
+         [--still-at a|b|c]]
 
 A cycle closes the door (from --start-angle, default 30 deg, the first time), then opens it with the box in
 its way (--obstacle-mass, put back at its place before every opening; lockstep only). The campaign file gives
@@ -12,6 +14,9 @@ each cycle's K, B, v_max, F_0, F_l, ramp and box mass as [[cycle]] tables (safed
 the options give what a table leaves out. --cycles defaults to the number of tables (1 without a file).
 With --out: a folder per phase (01-close/, 01-open/, ...: summary.json, log.csv, forces_velocities.png),
 summary.json, campaign.csv (a row per phase), campaign.png, and forces_velocities.png of the last opening.
+--video renders the whole campaign after it ends, one video of every phase in turn, each frame naming its
+phase (01-close, ...) and showing that phase's time and events; --still is the frame at --still-at of the last
+opening (the phase of forces_velocities.png).
 Bad options or campaign files: one line on stderr (file:line for the file), exit status 2.
 """
 from __future__ import annotations
@@ -23,9 +28,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
 
+from safedoor import video  # noqa: E402
 from safedoor.cli import fail  # noqa: E402
 from safedoor.door_cli import (LogFile, checked, door_parser, prepare_out, print_summary, run_options,  # noqa: E402
-                               write_outputs)
+                               run_params, scene_recording, video_options, write_outputs, write_video)
 
 PROG = "door_cycles.py"
 
@@ -36,6 +42,7 @@ def parse(argv):
                    help="close-open cycles (default: the campaign's tables, or 1)")
     p.add_argument("--campaign", type=Path, default=None, metavar="FILE.toml",
                    help="each cycle's parameter set as [[cycle]] tables (default: the options' for every cycle)")
+    video.add_options(p, still_of="the last opening")
     a = p.parse_args(argv)
     if a.cycles is not None and a.cycles < 1:
         fail(PROG, f"--cycles {a.cycles}: must be at least 1")
@@ -75,11 +82,11 @@ def parse(argv):
 
     sets = cycle_sets(base, cycles, campaign, check)
     prepare_out(PROG, a.out)
-    return a, base, sets, box > 0
+    return a, base, sets, box > 0, video_options(PROG, a)
 
 
 def main(argv=None) -> int:
-    a, base, sets, has_box = parse(argv)
+    a, base, sets, has_box, vo = parse(argv)
     from safedoor.cycles import TRACE_COLUMNS, run_campaign, trace_array, write_table
     from safedoor.link import RunError, open_link
 
@@ -94,7 +101,9 @@ def main(argv=None) -> int:
         return logs[-1].on_row
 
     say = lambda line: print(line, file=sys.stderr, flush=True)  # noqa: E731
-    link = open_link(base.scene, base.seed, base.realtime, link=base.link)
+    # every phase may last its --max-time; the set-up before the first and a margin
+    recording = scene_recording(vo, seconds=sum(2 * cs.opts.max_time_s for cs in sets) + 120.0)
+    link = open_link(base.scene, base.seed, base.realtime, link=base.link, record=recording)
     error = None
     try:
         link.wait_for_command_mode()
@@ -106,6 +115,8 @@ def main(argv=None) -> int:
             log.close()
         link.close()
     if run is None:
+        if recording:
+            shutil.rmtree(recording.path.parent, ignore_errors=True)
         print(f"stop: error ({error})")
         return 1
     final = link.final_door_angle_deg()
@@ -117,11 +128,11 @@ def main(argv=None) -> int:
                                   "start_angle_deg": ph.start_angle_deg, "door_angle_deg": s["door_angle_deg"],
                                   "peak_force_z_n": s["peak_force_z_n"], "note": ph.note})
         if a.out:
-            write_outputs(a.out / ph.folder, ph.result, {**vars(a), **vars(ph.params)},
+            write_outputs(a.out / ph.folder, ph.result, {**run_params(a), **vars(ph.params)},
                           f"cycle {ph.cycle} {ph.name}: {a.hinge} hinge, {a.door_width} m door, "
                           f"K {ph.params.stiffness_n_per_m:g} B {ph.params.damping_ns_per_m:g}, "
                           f"box {ph.obstacle_mass_kg:g} kg")
-    summary["params"] = {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(a).items()}
+    summary["params"] = {k: (str(v) if isinstance(v, Path) else v) for k, v in run_params(a).items()}
     for ph in run.phases:
         print(f"cycle {ph.cycle} {ph.name}: ", end="")
         print_summary(ph.result.summary, None)
@@ -141,6 +152,11 @@ def main(argv=None) -> int:
             shutil.copyfile(a.out / openings[-1].folder / "forces_velocities.png", a.out / "forces_velocities.png")
         print(f"wrote {a.out}/: {', '.join(ph.folder for ph in run.phases)}, summary.json, campaign.csv, "
               f"campaign.png, forces_velocities.png ({', '.join(TRACE_COLUMNS[1:])} over the campaign in campaign.png)")
+    if vo:
+        openings = [i for i, ph in enumerate(run.phases) if ph.name == "open"]
+        segments = [video.Segment.of(ph.result, ph.params, ph.folder) for ph in run.phases]
+        if not write_video(PROG, vo, base.scene, recording, segments, openings[-1] if openings else -1):
+            return 1
     return 1 if any(ph.result.summary["stop_reason"] == "error" for ph in run.phases) else 0
 
 

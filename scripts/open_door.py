@@ -22,10 +22,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
 
 from safedoor import video  # noqa: E402
-from safedoor.cli import fail  # noqa: E402
-from safedoor.door_cli import LogFile, door_parser, prepare_out, print_summary, run_options, write_outputs  # noqa: E402
+from safedoor.door_cli import (LogFile, door_parser, prepare_out, print_summary, run_options, run_params,  # noqa: E402
+                               scene_recording, video_options, write_outputs, write_video)
 from safedoor.door_task import run_door_opening  # noqa: E402
-from safedoor.link import SceneRecording  # noqa: E402
 
 PROG = "open_door.py"
 
@@ -36,21 +35,12 @@ def parse(argv):
     a = p.parse_args(argv)
     opts = run_options(PROG, a, argv)
     prepare_out(PROG, a.out)
-    try:
-        a.video_options = video.options_from(a)
-    except video.VideoError as e:
-        fail(PROG, str(e))
-    return a, opts
+    return a, opts, video_options(PROG, a)
 
 
 def main(argv=None) -> int:
-    a, opts = parse(argv)
-    recording = None
-    if a.video_options:
-        import tempfile
-
-        recording = Path(tempfile.mkdtemp(prefix="safedoor_video_"))
-        opts.record_scene = SceneRecording(recording / "scene_states.csv", 1.0 / a.video_options.fps)
+    a, opts, vo = parse(argv)
+    opts.record_scene = scene_recording(vo)
     log = LogFile(a.out)
     try:
         result = run_door_opening(opts, progress=lambda line: print(line, file=sys.stderr, flush=True),
@@ -58,28 +48,10 @@ def main(argv=None) -> int:
     finally:
         log.close()
     s = result.summary
-    # The run's options; how it is viewed (--video ...) is not part of the run.
-    run_args = {k: v for k, v in vars(a).items() if k not in video.VIDEO_ARGS + ("video_options",)}
-    write_outputs(a.out, result, run_args, f"{a.hinge} hinge, {a.door_width} m door, box {a.obstacle_mass} kg")
+    write_outputs(a.out, result, run_params(a), f"{a.hinge} hinge, {a.door_width} m door, box {a.obstacle_mass} kg")
     print_summary(s, a.out)
-    if recording:
-        import shutil
-
-        vo = a.video_options
-        try:
-            r = video.render_run(vo, opts.scene, opts.params, opts.record_scene.path, result.clock_zero_s, s,
-                                 result.log)
-        except video.VideoError as e:
-            print(f"{PROG}: error: {e}", file=sys.stderr)
-            return 1
-        finally:
-            shutil.rmtree(recording, ignore_errors=True)
-        still = ""
-        if vo.still:
-            still = f"; {vo.still} at t {r.still_time_s:.2f} s" + (
-                "" if r.still_at_event else f" (the last frame: no event {vo.still_at})")
-        print(f"wrote {vo.path}: {r.frames} frames {vo.width}x{vo.height} at {vo.fps:g} fps, {r.ms_per_frame:.1f} ms "
-              f"a frame, {r.total_s:.1f} s with encoding{still}")
+    if vo and not write_video(PROG, vo, opts.scene, opts.record_scene, [video.Segment.of(result, opts.params)]):
+        return 1
     return 1 if s["stop_reason"] == "error" else 0
 
 

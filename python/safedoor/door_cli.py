@@ -1,19 +1,22 @@
 """The door scripts' command line (open_door.py, close_door.py, door_cycles.py): each option sets a field of
 RunOptions, DoorScene or StrategyParams, whose default, unit, meaning and domain it takes (safedoor.params);
-bad values end in one line naming the option, exit status 2; and the outputs every run writes."""
+bad values end in one line naming the option, exit status 2; the outputs every run writes; and the video of
+a run (--video ..., safedoor.video), recorded during it and rendered after it."""
 from __future__ import annotations
 
 import argparse
 import json
 import os
 import re
+import shutil
 import sys
+import tempfile
 from dataclasses import fields, replace
 from pathlib import Path
 
 from safedoor.cli import OneLineParser, fail
 from safedoor.door_task import LOG_COLUMNS, RunOptions, RunResult
-from safedoor.link import HINGES, DoorScene
+from safedoor.link import HINGES, DoorScene, SceneRecording
 from safedoor.params import ParameterError, show
 from safedoor.strategy import StrategyParams
 
@@ -156,3 +159,54 @@ def print_summary(s: dict, out: Path | None) -> None:
           f"{s['mean_speed_z_mps']:.4f} m/s, {s['duration_s']:.1f} s simulated in {s['wall_s']:.1f} s")
     if out:
         print(f"wrote {out / 'summary.json'}, {out / 'log.csv'}, {out / 'forces_velocities.png'}")
+
+
+def video_options(prog: str, a: argparse.Namespace):
+    """The --video options (safedoor.video.add_options) as VideoOptions, checked before the run (None without
+    --video), or a one-line error."""
+    from safedoor import video
+
+    try:
+        return video.options_from(a)
+    except video.VideoError as e:
+        fail(prog, str(e))
+
+
+def run_params(a: argparse.Namespace) -> dict:
+    """The options of the run, for summary.json: how it is viewed (--video ...) is not part of it, so that
+    a run's files are the same with and without a video."""
+    from safedoor.video import VIDEO_ARGS
+
+    return {k: v for k, v in vars(a).items() if k not in VIDEO_ARGS}
+
+
+def scene_recording(vo, seconds: float | None = None) -> SceneRecording | None:
+    """A recording of the scene at vo's frame rate into a temporary folder (None without a video); seconds:
+    how long it may last, when the run is not one phase (run_door sizes it then)."""
+    if vo is None:
+        return None
+    states = Path(tempfile.mkdtemp(prefix="safedoor_video_")) / "scene_states.csv"
+    return SceneRecording(states, 1.0 / vo.fps) if seconds is None else SceneRecording(states, 1.0 / vo.fps, seconds)
+
+
+def write_video(prog: str, vo, scene: DoorScene, recording: SceneRecording, segments: list, still_segment: int = -1
+                ) -> bool:
+    """Renders the recording (safedoor.video.render_segments) and says so in a line, or prints the error;
+    removes the recording. False on an error."""
+    from safedoor import video
+
+    try:
+        r = video.render_segments(vo, scene, recording.path, segments, still_segment)
+    except video.VideoError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return False
+    finally:
+        shutil.rmtree(recording.path.parent, ignore_errors=True)
+    still = ""
+    if vo.still:
+        label = segments[still_segment].label
+        still = f"; {vo.still} at t {r.still_time_s:.2f} s" + (f" of {label}" if label else "") + (
+            "" if r.still_at_event else f" (the last frame: no event {vo.still_at})")
+    print(f"wrote {vo.path}: {r.frames} frames {vo.width}x{vo.height} at {vo.fps:g} fps, {r.ms_per_frame:.1f} ms "
+          f"a frame, {r.total_s:.1f} s with encoding{still}")
+    return True

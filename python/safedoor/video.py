@@ -139,15 +139,19 @@ def read_states(path: Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 _STOPS = {"angle": "door past 90 deg", "force": "F_z reached F_l", "stall": "stalled", "timeout": "--max-time",
-          "error": "error"}
+          "error": "error", "closed": "door on the frame"}
 
 
 def overlay(t: float, door_deg: float, row: np.ndarray | None, events: dict, v_max: float, ramp_s: float,
-            stop_reason: str) -> list[tuple[str, str, str]]:
-    """The texts of one frame: values top left, phase and the events so far top right."""
+            stop_reason: str, direction: str = "open", label: str = "") -> list[tuple[str, str, str]]:
+    """The texts of one frame: values top left, phase and the events so far top right. direction "close":
+    the resisting force is the push -F_z and the commanded speed is along -z. label: the phase's name in a
+    campaign ("01-open"), shown above the rest."""
     fz = row[LOG_FZ] if row is not None else float("nan")
     vz = row[LOG_VZ] if row is not None else float("nan")
-    cmd = row[LOG_CMD_VZ] if row is not None else 0.0
+    sense = -1.0 if direction == "close" else 1.0
+    cmd = sense * row[LOG_CMD_VZ] if row is not None else 0.0
+    force, speed = ("-F_z", "-v_cmd") if direction == "close" else ("F_z", "v_cmd")
     a, b, c = (events.get(k) for k in "abc")
     if a is None or t < a:
         phase = "settling (impedance on)"
@@ -156,18 +160,40 @@ def overlay(t: float, door_deg: float, row: np.ndarray | None, events: dict, v_m
     elif ramp_s > 0 and t < a + ramp_s:
         phase = "ramp to v_max"
     elif cmd < 0.999 * v_max:
-        phase = "braking (18): v_cmd < v_max"
+        phase = f"braking (18): {speed} < v_max"
     else:
-        phase = "pulling: v_cmd = v_max"
-    names = ["phase"]
-    texts = [phase]
-    for key, what in (("a", "motion ordered"), ("b", "F_z > F_0"), ("c", _STOPS.get(stop_reason, stop_reason))):
+        phase = ("pushing" if direction == "close" else "pulling") + f": {speed} = v_max"
+    names, texts = ["phase"], [phase]
+    if label:
+        names.insert(0, "run")
+        texts.insert(0, label)
+    stop = _STOPS.get(stop_reason, stop_reason).replace("F_z", force)
+    for key, what in (("a", "motion ordered"), ("b", f"{force} > F_0"), ("c", stop)):
         te = events.get(key)
         if te is not None and t >= te:
             names.append(key)
             texts.append(f"{te:5.2f} s  {what}")
     values = (f"{t:6.2f} s\n{door_deg:6.1f} deg\n{fz:6.2f} N\n{vz:7.4f} m/s")
     return [("top left", "time\ndoor\nF_z\nv_z", values), ("top right", "\n".join(names), "\n".join(texts))]
+
+
+@dataclass
+class Segment:
+    """A stretch of a video: one run, or one phase of a campaign, whose log's t = 0 is clock_zero_s on the
+    recorder's clock (RunResult.clock_zero_s); label names it in a campaign ("01-close")."""
+    summary: dict
+    log: np.ndarray
+    clock_zero_s: float
+    params: object          # StrategyParams: v_max and the ramp, for the phase shown
+    label: str = ""
+
+    @classmethod
+    def of(cls, result, params, label: str = "") -> "Segment":
+        return cls(result.summary, result.log, result.clock_zero_s, params, label)
+
+    @property
+    def end_s(self) -> float:
+        return self.clock_zero_s + float(self.summary["duration_s"])
 
 
 @dataclass
@@ -196,17 +222,24 @@ def _ffmpeg(opts: VideoOptions) -> subprocess.Popen:
 
 def render_run(opts: VideoOptions, scene, params, states: Path, clock_zero_s: float, summary: dict,
                log: np.ndarray, models_dir: Path | None = None) -> RenderReport:
-    """Renders the recorded run to opts.path (and opts.still); `scene` a DoorScene, `params` StrategyParams,
+    """Renders one recorded run to opts.path (and opts.still); `scene` a DoorScene, `params` StrategyParams,
     `states` the SceneRecorder's file, `clock_zero_s` the log's t = 0 on its clock (RunResult.clock_zero_s)."""
+    return render_segments(opts, scene, states, [Segment(summary, log, clock_zero_s, params)], models_dir=models_dir)
+
+
+def render_segments(opts: VideoOptions, scene, states: Path, segments: list[Segment], still_segment: int = -1,
+                    models_dir: Path | None = None) -> RenderReport:
+    """Renders the recorded frames from the first segment's start to the last one's end, one video: a frame
+    belongs to the last segment started by its time, and shows that segment's time, values and events.
+    The still (opts.still) is the frame at event opts.still_at of segments[still_segment], or that
+    segment's last frame without the event; its time in the report is the segment's."""
     from safedoor.paths import ROOT
 
     models_dir = ROOT / "models" if models_dir is None else models_dir
     _render = renderer_module()
     t0 = time.monotonic()
     times, qpos = read_states(states)
-    times = times - clock_zero_s
-    duration = float(summary["duration_s"])
-    keep = (times >= -1e-9) & (times <= duration + 1e-9)
+    keep = (times >= segments[0].clock_zero_s - 1e-9) & (times <= segments[-1].end_s + 1e-9)
     times, qpos = times[keep], qpos[keep]
     if not len(times):
         raise VideoError(f"--video {opts.path}: nothing was recorded during the run")
@@ -217,23 +250,35 @@ def render_run(opts: VideoOptions, scene, params, states: Path, clock_zero_s: fl
         raise VideoError(f"--video {opts.path}: {e}") from None
     if qpos.shape[1] != r.nq:
         raise VideoError(f"{states}: {qpos.shape[1]} qpos values a sample, the scene has {r.nq}")
-    events = summary.get("events") or {}
-    still_t = events.get(opts.still_at) if opts.still else None  # without the event: the last frame
-    still_k = int(np.searchsorted(times, still_t - 1e-9)) if still_t is not None else len(times) - 1
-    still_k = min(still_k, len(times) - 1)
-    log_t = log[:, LOG_T] if len(log) else np.zeros(0)
+    starts = np.array([sg.clock_zero_s for sg in segments])
+    owner = np.clip(np.searchsorted(starts, times + 1e-9) - 1, 0, len(segments) - 1)  # each frame's segment
+    still_k, still_t, still_event = None, None, False
+    if opts.still is not None:
+        k_still = range(len(segments))[still_segment]
+        sg = segments[k_still]
+        frames = np.flatnonzero(owner == k_still)
+        frames = frames if len(frames) else np.array([len(times) - 1])
+        te = (sg.summary.get("events") or {}).get(opts.still_at)
+        i = int(np.searchsorted(times[frames] - sg.clock_zero_s, te - 1e-9)) if te is not None else len(frames) - 1
+        still_k, still_event = int(frames[min(i, len(frames) - 1)]), te is not None
+        still_t = float(times[still_k] - sg.clock_zero_s)
     enc = _ffmpeg(opts)
     render_s = 0.0
     try:
-        for k, (t, q) in enumerate(zip(times, qpos)):
+        for k, (t_clock, q) in enumerate(zip(times, qpos)):
+            sg = segments[owner[k]]
+            t = float(t_clock - sg.clock_zero_s)
+            log_t = sg.log[:, LOG_T] if len(sg.log) else np.zeros(0)
             i = int(np.searchsorted(log_t, t + 1e-9)) - 1
-            texts = overlay(float(t), math.degrees(q[r.hinge_qpos]), log[i] if i >= 0 else None, events,
-                            params.v_max_mps, params.ramp_s, summary.get("stop_reason", ""))
+            s = sg.summary
+            texts = overlay(t, math.degrees(q[r.hinge_qpos]), sg.log[i] if i >= 0 else None, s.get("events") or {},
+                            sg.params.v_max_mps, sg.params.ramp_s, s.get("stop_reason", ""),
+                            s.get("direction", "open"), sg.label)
             t1 = time.monotonic()
             frame = r.render(q, opts.camera, texts)
             render_s += time.monotonic() - t1
             enc.stdin.write(frame.tobytes())
-            if opts.still is not None and k == still_k:
+            if k == still_k:
                 from matplotlib import image
 
                 image.imsave(opts.still, frame)
@@ -245,12 +290,12 @@ def render_run(opts: VideoOptions, scene, params, states: Path, clock_zero_s: fl
         if enc.wait() != 0:
             raise VideoError(f"--video {opts.path}: ffmpeg failed: {err.splitlines()[-1] if err else enc.returncode}")
     return RenderReport(frames=len(times), render_s=render_s, total_s=time.monotonic() - t0,
-                        still_time_s=float(times[still_k]) if opts.still is not None else None,
-                        still_at_event=still_t is not None)
+                        still_time_s=still_t, still_at_event=still_event)
 
 
-def add_options(parser) -> None:
-    """--video, --fps, --video-size, --camera, --still, --still-at on a task script's parser."""
+def add_options(parser, still_of: str = "the run") -> None:
+    """--video, --fps, --video-size, --camera, --still, --still-at on a task script's parser; still_of: whose
+    event the still shows."""
     g = parser.add_argument_group("video (recorded at the frame rate during the run, rendered after it)")
     g.add_argument("--video", type=Path, default=None, metavar="FILE", help=".mp4 (H.264) or .gif of the run (default: none)")
     g.add_argument("--fps", type=float, default=25.0, help="frames per simulated second (default: 25)")
@@ -258,7 +303,8 @@ def add_options(parser) -> None:
     g.add_argument("--camera", choices=CAMERAS, default="front", help="front (arm, door, box), top (above the "
                    "hinge) or side (default: front)")
     g.add_argument("--still", type=Path, default=None, metavar="FILE.png", help="a PNG of the frame at --still-at, with --video (default: none)")
-    g.add_argument("--still-at", choices=["a", "b", "c"], default="b", help="the event of the still (default: b)")
+    g.add_argument("--still-at", choices=["a", "b", "c"], default="b",
+                   help=f"the event of {still_of} the still shows (default: b)")
 
 
 VIDEO_ARGS = ("video", "fps", "video_size", "camera", "still", "still_at")

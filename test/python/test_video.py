@@ -5,6 +5,7 @@ import builtins
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -213,3 +214,65 @@ def test_a_realtime_run_is_recorded_at_the_frame_rate(tmp_path):
     assert np.median(np.diff(t[during])) == pytest.approx(0.04, abs=0.005)
     angle = qpos[during, HINGE_QPOS]
     assert angle[-1] > angle[0] + math.radians(2)  # the door opens while it is recorded
+
+
+def script(name, *args, env=None):
+    return subprocess.run([sys.executable, str(ROOT / "scripts" / name), *map(str, args)], capture_output=True,
+                          text=True, env=env, timeout=300)
+
+
+def test_close_door_renders_the_closing_without_changing_it(tmp_path):
+    """A short closing (from 20 deg) with --video and --still, against the same run without."""
+    args = ("--start-angle", 20)
+    r = script("close_door.py", *args, "--out", tmp_path / "with", "--video", tmp_path / "close.mp4", "--fps", 4,
+               "--video-size", "160x90", "--still", tmp_path / "close.png", "--camera", "top")
+    assert r.returncode == 0, r.stderr
+    plain = script("close_door.py", *args, "--out", tmp_path / "without")
+    assert plain.returncode == 0, plain.stderr
+    s = json.loads((tmp_path / "with" / "summary.json").read_text())
+    assert s["stop_reason"] == "closed", s
+    st = ffprobe(tmp_path / "close.mp4")
+    assert (st["width"], st["height"]) == (160, 90)
+    assert abs(int(st["nb_read_frames"]) - round(s["duration_s"] * 4)) <= 1, (st, s["duration_s"])
+    assert (tmp_path / "with" / "log.csv").read_bytes() == (tmp_path / "without" / "log.csv").read_bytes()
+    assert "video" not in s["params"]
+    t_still = float(re.search(r"close\.png at t ([\d.]+) s", r.stdout)[1])
+    assert s["events"]["b"] <= t_still < s["events"]["b"] + 0.25 + 1e-6  # the push passes F_0
+    from matplotlib import image
+
+    assert image.imread(tmp_path / "close.png").shape[:2] == (90, 160)
+
+
+def test_door_cycles_renders_every_phase_in_one_video(tmp_path):
+    """One cycle, cut short (--max-time 3 s a phase): a video of the closing then the opening, the still in the
+    opening; the phases' logs as without --video."""
+    args = ("--cycles", 1, "--start-angle", 10, "--max-time", 3)
+    r = script("door_cycles.py", *args, "--out", tmp_path / "with", "--video", tmp_path / "cycles.gif", "--fps", 4,
+               "--video-size", "96x54", "--still", tmp_path / "cycles.png", "--still-at", "a")
+    assert r.returncode == 0, r.stderr
+    plain = script("door_cycles.py", *args, "--out", tmp_path / "without")
+    assert plain.returncode == 0, plain.stderr
+    phases = json.loads((tmp_path / "with" / "summary.json").read_text())["phases"]
+    assert [p["folder"] for p in phases] == ["01-close", "01-open"]
+    durations = [json.loads((tmp_path / "with" / p["folder"] / "summary.json").read_text())["duration_s"]
+                 for p in phases]
+    st = ffprobe(tmp_path / "cycles.gif")
+    assert (st["width"], st["height"]) == (96, 54)
+    assert abs(int(st["nb_read_frames"]) - round(sum(durations) * 4)) <= 1, (st, durations)  # both phases
+    for p in phases:
+        assert (tmp_path / "with" / p["folder"] / "log.csv").read_bytes() == \
+            (tmp_path / "without" / p["folder"] / "log.csv").read_bytes()
+    t_still = float(re.search(r"cycles\.png at t ([\d.]+) s of 01-open", r.stdout)[1])  # event a of the opening
+    assert 0.5 <= t_still < 0.5 + 0.25 + 1e-6
+
+
+@pytest.mark.parametrize("name", ["close_door.py", "door_cycles.py"])
+def test_bad_video_options_stop_the_other_scripts_before_the_run(tmp_path, name):
+    for args, what in [(["--video", tmp_path / "door.avi"], "unknown extension '.avi'"),
+                       (["--video", tmp_path / "door.mp4", "--video-size", "100"], "--video-size 100"),
+                       (["--still", tmp_path / "door.png"], "needs --video")]:
+        r = script(name, "--out", tmp_path / "out", *args)
+        assert r.returncode == 2, (args, r.stderr)
+        assert r.stderr.strip().splitlines() == [f"{name}: error: " + r.stderr.split("error: ", 1)[1].strip()]
+        assert what in r.stderr, r.stderr
+        assert not (tmp_path / "out" / "log.csv").exists() and not (tmp_path / "out" / "summary.json").exists()
