@@ -364,8 +364,15 @@ def _video(info: dict, commands: dict, texts: dict, r: dict) -> str:
 {_load(info, 'video')}
 `--video` costs {extra:.1f} s on top of the {v['cli_plain_s']:.1f} s run, almost all of it after the run:
 {v['frames']} frames of {v['width']}x{v['height']} rendered by MuJoCo 2.2 in an OSMesa context (Mesa's
-llvmpipe, on the CPU, multisampled 4×) at {v['ms_per_frame']:.1f} ms a frame, and H.264 encoding by ffmpeg
-({v['render_encode_s']:.1f} s together, frames piped as they are rendered). During the run only the
+llvmpipe, on the CPU) at {v['ms_per_frame']:.1f} ms a frame ({v['cpu_ms_per_frame']:.1f} ms of CPU time on its
+threads), and H.264 encoding by ffmpeg ({v['render_encode_s']:.1f} s together; the frames are piped to ffmpeg as
+they are rendered, so that libx264, preset veryfast, encodes one while the next is drawn). The command took
+{v['cli_video_cpu_s']:.1f} s of CPU time with the video, {v['cli_plain_cpu_s']:.1f} s without. What a frame costs:
+llvmpipe's two rasterising threads do about four fifths of the work; multisampling (4×, llvmpipe's only
+count above none) about triples it, and is kept, as edges and the frame's thin seal stair-step without it; the
+light's shadow map is drawn at 1024 texels a side, not MuJoCo's 4096 (a third of the frame's time, for
+shadows that differ in 0.02 % of the pixels); the overlay is drawn on the resolved picture, which is read
+as RGBA. During the run only the
 SceneRecorder works, a 25 Hz activity copying one port sample: the run took {v['run_recorded_s']:.2f} s with it
 and {v['run_plain_s']:.2f} s without ({100 * (v['run_recorded_s'] / v['run_plain_s'] - 1):+.0f} %).
 """

@@ -208,5 +208,5 @@ def write_video(prog: str, vo, scene: DoorScene, recording: SceneRecording, segm
         still = f"; {vo.still} at t {r.still_time_s:.2f} s" + (f" of {label}" if label else "") + (
             "" if r.still_at_event else f" (the last frame: no event {vo.still_at})")
     print(f"wrote {vo.path}: {r.frames} frames {vo.width}x{vo.height} at {vo.fps:g} fps, {r.ms_per_frame:.1f} ms "
-          f"a frame, {r.total_s:.1f} s with encoding{still}")
+          f"a frame ({r.cpu_ms_per_frame:.1f} ms CPU), {r.total_s:.1f} s with encoding{still}")
     return True

@@ -199,14 +199,19 @@ class Segment:
 @dataclass
 class RenderReport:
     frames: int
-    render_s: float     # rendering alone
+    render_s: float     # rendering alone, wall clock
     total_s: float      # with encoding
     still_time_s: float | None = None
     still_at_event: bool = False  # False: the event did not happen, the still is the last frame
+    render_cpu_s: float = 0.0     # rendering alone, CPU time of the process's threads (llvmpipe's included)
 
     @property
     def ms_per_frame(self) -> float:
         return 1e3 * self.render_s / self.frames if self.frames else float("nan")
+
+    @property
+    def cpu_ms_per_frame(self) -> float:
+        return 1e3 * self.render_cpu_s / self.frames if self.frames else float("nan")
 
 
 def _ffmpeg(opts: VideoOptions) -> subprocess.Popen:
@@ -263,7 +268,7 @@ def render_segments(opts: VideoOptions, scene, states: Path, segments: list[Segm
         still_k, still_event = int(frames[min(i, len(frames) - 1)]), te is not None
         still_t = float(times[still_k] - sg.clock_zero_s)
     enc = _ffmpeg(opts)
-    render_s = 0.0
+    render_s = render_cpu_s = 0.0
     try:
         for k, (t_clock, q) in enumerate(zip(times, qpos)):
             sg = segments[owner[k]]
@@ -274,9 +279,10 @@ def render_segments(opts: VideoOptions, scene, states: Path, segments: list[Segm
             texts = overlay(t, math.degrees(q[r.hinge_qpos]), sg.log[i] if i >= 0 else None, s.get("events") or {},
                             sg.params.v_max_mps, sg.params.ramp_s, s.get("stop_reason", ""),
                             s.get("direction", "open"), sg.label)
-            t1 = time.monotonic()
+            t1, c1 = time.monotonic(), time.process_time()
             frame = r.render(q, opts.camera, texts)
             render_s += time.monotonic() - t1
+            render_cpu_s += time.process_time() - c1
             enc.stdin.write(frame.tobytes())
             if k == still_k:
                 from matplotlib import image
@@ -290,7 +296,7 @@ def render_segments(opts: VideoOptions, scene, states: Path, segments: list[Segm
         if enc.wait() != 0:
             raise VideoError(f"--video {opts.path}: ffmpeg failed: {err.splitlines()[-1] if err else enc.returncode}")
     return RenderReport(frames=len(times), render_s=render_s, total_s=time.monotonic() - t0,
-                        still_time_s=still_t, still_at_event=still_event)
+                        still_time_s=still_t, still_at_event=still_event, render_cpu_s=render_cpu_s)
 
 
 def add_options(parser, still_of: str = "the run") -> None:
