@@ -283,7 +283,7 @@ def render_segments(opts: VideoOptions, scene, states: Path, segments: list[Segm
             frame = r.render(q, opts.camera, texts)
             render_s += time.monotonic() - t1
             render_cpu_s += time.process_time() - c1
-            enc.stdin.write(frame.tobytes())
+            enc.stdin.write(frame.data)  # the array itself, not a copy
             if k == still_k:
                 from matplotlib import image
 
