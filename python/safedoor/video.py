@@ -5,7 +5,8 @@ LWRSim's sceneState (the arm's joints, the hinge, the box) at the frame rate, in
 the task loop and the 1 ms path are untouched. After the run, safedoor._render (MuJoCo 2.2's renderer in
 an OSMesa context, no display) builds the same scene, sets each recorded qpos, draws the overlay (time,
 door angle, F_z, v_z, phase, events a/b/c, an arrow on the tool's z axis), and ffmpeg encodes the frames:
-.mp4 as H.264, .gif as an animated GIF. A still is a PNG of the frame at an event.
+.mp4 as H.264, .gif as an animated GIF. A still is a PNG of the frame at an event. A campaign of phases
+(door_cycles.py) is one video: its Segments in turn, each frame showing its own phase's time and events.
 """
 from __future__ import annotations
 

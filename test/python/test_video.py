@@ -276,3 +276,16 @@ def test_bad_video_options_stop_the_other_scripts_before_the_run(tmp_path, name)
         assert r.stderr.strip().splitlines() == [f"{name}: error: " + r.stderr.split("error: ", 1)[1].strip()]
         assert what in r.stderr, r.stderr
         assert not (tmp_path / "out" / "log.csv").exists() and not (tmp_path / "out" / "summary.json").exists()
+
+
+def test_the_overlay_of_a_closing_names_the_push_and_the_phase():
+    row = np.zeros(10)
+    row[8] = -0.02  # cmd_speed_z: pushing at half of v_max
+    texts = dict((corner, (left, right)) for corner, left, right in video.overlay(
+        6.0, 0.0, row, {"a": 0.5, "b": 5.9, "c": 6.0}, 0.04, 0.0, "closed", direction="close", label="01-close"))
+    names, values = texts["top right"]
+    assert names.split("\n") == ["run", "phase", "a", "b", "c"]
+    assert values.split("\n")[:2] == ["01-close", "stopped (closed)"]
+    assert "-F_z > F_0" in values and "door on the frame" in values
+    braking = video.overlay(5.95, 0.0, row, {"a": 0.5, "b": 5.9}, 0.04, 0.0, "", direction="close")
+    assert "braking (18): -v_cmd < v_max" in braking[1][2]
