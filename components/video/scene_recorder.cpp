@@ -14,16 +14,16 @@ SceneRecorder::SceneRecorder(const std::string& name) : Component(name) {
   add_port(recorded_);
 }
 
-bool SceneRecorder::configureHook() {
-  if (path_.empty()) return fail("path: no file to write the recording to");
+Result SceneRecorder::configureHook() {
+  if (path_.empty()) return Result::failure("path: no file to write the recording to");
   std::FILE* f = std::fopen(path_.c_str(), "w");  // refused here, before the run, not at its end
-  if (!f) return fail("path " + path_ + ": cannot write (" + std::strerror(errno) + ")");
+  if (!f) return Result::failure("path " + path_ + ": cannot write (" + std::strerror(errno) + ")");
   std::fclose(f);
   rows_.assign(static_cast<std::size_t>(capacity_) * kRow, 0.0);
   count_ = nq_ = 0;
   dropped_ = 0;
   recorded_.write(0);
-  return true;
+  return Result::success();
 }
 
 void SceneRecorder::updateHook(const Cycle& cycle) {
@@ -39,9 +39,9 @@ void SceneRecorder::updateHook(const Cycle& cycle) {
   recorded_.write(++count_);
 }
 
-bool SceneRecorder::write_file(std::string& why) const {
+Result SceneRecorder::write_file() const {
   std::FILE* f = std::fopen(path_.c_str(), "w");
-  if (!f) return (why = path_ + ": " + std::strerror(errno)), false;
+  if (!f) return Result::failure(path_ + ": " + std::strerror(errno));
   std::fprintf(f, "# SceneRecorder %s: %d samples, %lld dropped (capacity %d)\nt_s", name().c_str(), count_,
                static_cast<long long>(dropped_), capacity_);
   for (int i = 0; i < nq_; ++i) std::fprintf(f, ",qpos%d", i);
@@ -53,13 +53,12 @@ bool SceneRecorder::write_file(std::string& why) const {
     std::fputc('\n', f);
   }
   const bool ok = std::ferror(f) == 0;
-  if (std::fclose(f) != 0 || !ok) return (why = path_ + ": write failed"), false;
-  return true;
+  if (std::fclose(f) != 0 || !ok) return Result::failure(path_ + ": write failed");
+  return Result::success();
 }
 
 void SceneRecorder::stopHook() {
-  std::string why;
-  if (!write_file(why)) std::fprintf(stderr, "SceneRecorder %s: %s\n", name().c_str(), why.c_str());
+  if (Result r = write_file(); !r) std::fprintf(stderr, "SceneRecorder %s: %s\n", name().c_str(), r.message.c_str());
 }
 
 void SceneRecorder::cleanupHook() {
