@@ -6,7 +6,7 @@ function(safedoor_add_bench name)
   target_compile_definitions(${name} PRIVATE SAFEDOOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-safedoor_add_bench(bench_scaling safedoor_runtime safedoor_test_components)
+safedoor_add_bench(bench_scaling safedoor_runtime safedoor_samples)
 if(TARGET safedoor_fri AND TARGET safedoor_controllers)
   safedoor_add_bench(bench_controller_cycle safedoor_all_components)
 endif()

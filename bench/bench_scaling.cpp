@@ -1,5 +1,5 @@
 // The runtime's overhead against the size of a deployment, in lockstep, with the sample components
-// (test/components: Counter, Adder). Each case is a deployment file written to /tmp and loaded as
+// (components/samples: Counter, Adder). Each case is a deployment file written to /tmp and loaded as
 // the deployer loads any other:
 //   chain:   a periodic 1 ms Counter and N-1 Adders as its slaves, each reading the previous sum;
 //   fan-out: a Counter and 64 Adder slaves, of which N read Counter.count (one connection each),
@@ -14,7 +14,7 @@
 //   bench_scaling [--cycles N] [--load-sizes N,N,...] [--json FILE]
 #include "runtime/deployment.hpp"
 #include "runtime/port.hpp"
-#include "test_components.hpp"
+#include "samples/register.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
     }
   }
   if (cycles < 1) cycles = 1;
-  samples::register_test_components();
+  samples::register_components();
   auto conn = [](int i) { return "s" + std::to_string(i); };
   auto none = [](int) { return std::string(); };
 

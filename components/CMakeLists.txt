@@ -1,5 +1,6 @@
 # One folder a layer: the runtime, kinematics, the FRI link, the emulator, the controllers, the video.
-foreach(dir runtime kinematics fri lwr_sim controllers diagnostics video)
+# samples/ holds test equipment (Counter, Adder): built, but not in safedoor_all_components.
+foreach(dir runtime kinematics fri lwr_sim controllers diagnostics video samples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -8,7 +9,7 @@ endforeach()
 # Everything registered in the factory: what the Python module and the deployer offer.
 add_library(safedoor_all_components STATIC register_all.cpp)
 target_include_directories(safedoor_all_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(safedoor_all_components PUBLIC safedoor_runtime safedoor_test_components)
+target_link_libraries(safedoor_all_components PUBLIC safedoor_runtime)
 foreach(lib fri:FRI controllers:CONTROLLERS lwr_sim:LWR_SIM diagnostics:DIAGNOSTICS video:VIDEO)
   string(REPLACE ":" ";" pair ${lib})
   list(GET pair 0 target)

@@ -1,9 +1,9 @@
-// Registers every component type the project builds, once. The Python module and the tests call it.
+// Registers every component type of the control stack, once. The Python module and the tests call it.
+// The sample components (components/samples) are not among them: samples::register_components().
 #include "register_all.hpp"
 
 #include <mutex>
 
-#include "test_components.hpp"
 #ifdef SAFEDOOR_HAS_FRI
 #include "fri/register.hpp"
 #endif
@@ -25,7 +25,6 @@ namespace safedoor {
 void register_all_components() {
   static std::once_flag once;
   std::call_once(once, [] {
-    samples::register_test_components();
 #ifdef SAFEDOOR_HAS_FRI
     fri::register_components();
 #endif

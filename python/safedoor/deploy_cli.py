@@ -66,12 +66,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--lockstep", action="store_true", help="simulated time, as fast as possible (needs --duration)")
     p.add_argument("--duration", type=float, metavar="S", help="run for S seconds (simulated with --lockstep)")
     p.add_argument("--list", action="store_true", help="list every component type with its interface and exit")
+    p.add_argument("--samples", action="store_true",
+                   help="also offer the sample components Counter and Adder (components/samples/sample_counter.xml)")
     p.add_argument("--final-json", metavar="FILE",
                    help="at the end, write every component's state and output ports' last values to FILE")
     args = p.parse_args(argv)
 
     import safedoor  # after parsing, so that --help works even without the extension
 
+    if args.samples:
+        safedoor.register_sample_components()
     if args.list:
         print(safedoor.describe_component_types(), end="")
         return 0

@@ -9,6 +9,7 @@
 #include "register_all.hpp"
 #include "runtime/deployment.hpp"
 #include "runtime/factory.hpp"
+#include "samples/register.hpp"
 
 namespace py = pybind11;
 using namespace safedoor;
@@ -256,6 +257,8 @@ PYBIND11_MODULE(_core, m) {
   });
 
   m.def("component_types", [] { return ComponentFactory::instance().types(); }, "Registered component type names.");
+  m.def("register_sample_components", &samples::register_components,
+        "Also offer the sample components Counter and Adder (components/samples); safe to call more than once.");
   m.def("describe_component_types", &describe_component_types,
         "Every registered type with its properties, ports and operations (as safedoor-deploy --list prints).");
 

@@ -25,9 +25,16 @@ def root() -> Path:
     return ROOT
 
 
+SAMPLE = ROOT / "components" / "samples" / "sample_counter.xml"
+
+
 @pytest.fixture
 def sample() -> Path:
-    return ROOT / "deployment" / "sample_counter.xml"
+    """The sample deployment of Counter and Adder (components/samples), registered in this process."""
+    import safedoor
+
+    safedoor.register_sample_components()
+    return SAMPLE
 
 
 def figure(text: str) -> None:

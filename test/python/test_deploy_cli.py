@@ -12,14 +12,14 @@ def run(*args, timeout=60):
 
 
 def test_lockstep_run_prints_a_summary(sample):
-    r = run(sample, "--lockstep", "--duration", "1")
+    r = run(sample, "--samples", "--lockstep", "--duration", "1")
     assert r.returncode == 0, r.stderr
     assert "1.000 s simulated" in r.stdout
     assert "Counter (Counter): Stopped, PeriodicActivity 1001 cycles" in r.stdout
 
 
 def test_real_time_run_for_a_duration(sample):
-    r = run(sample, "--duration", "0.3")
+    r = run(sample, "--samples", "--duration", "0.3")
     assert r.returncode == 0, r.stderr
     assert "ran real time" in r.stdout
 
@@ -28,7 +28,7 @@ def test_sigint_stops_cleanly(sample):
     import signal
     import time
 
-    p = subprocess.Popen([str(BIN / "safedoor-deploy"), str(sample)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    p = subprocess.Popen([str(BIN / "safedoor-deploy"), str(sample), "--samples"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True)
     time.sleep(1.0)
     p.send_signal(signal.SIGINT)
@@ -38,12 +38,22 @@ def test_sigint_stops_cleanly(sample):
 
 
 def test_list_shows_types_with_their_interface():
-    r = run("--list")
+    r = run("--list", "--samples")
     assert r.returncode == 0
     assert "Counter: sample component" in r.stdout
     assert "step (int) = 1 range [-1000, 1000]: increment per cycle" in r.stdout
     assert "reset() -> double: set the count back" in r.stdout
     assert "add(n: double [amount to add]) -> double: add n to the count" in r.stdout
+
+
+def test_the_sample_components_are_offered_only_with_samples(sample):
+    r = run("--list")
+    assert r.returncode == 0
+    assert "FRIComponent: " in r.stdout and "LWRSim: " in r.stdout and "UdpFaultProxy: " in r.stdout
+    assert "Counter" not in r.stdout and "Adder" not in r.stdout
+    r = run(sample, "--lockstep", "--duration", "1")
+    assert r.returncode == 2
+    assert "unknown component type 'Counter'" in r.stderr, r.stderr
 
 
 def test_malformed_file_gives_its_problems_and_status_2(tmp_path):
@@ -74,7 +84,7 @@ def test_bad_options_give_one_line_and_status_2(sample):
 
 
 def test_bad_override_names_the_option(sample):
-    r = run(sample, "--set", "Counter.step=x", "--lockstep", "--duration", "1")
+    r = run(sample, "--samples", "--set", "Counter.step=x", "--lockstep", "--duration", "1")
     assert r.returncode == 2
     assert r.stderr.strip() == "--set Counter.step=x: Counter.step: 'x' is not an integer"
 

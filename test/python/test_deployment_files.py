@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import safedoor
-from conftest import DEPLOYMENT, ROOT
+from conftest import DEPLOYMENT, ROOT, SAMPLE
 
 SCHEMA = ROOT / "docs" / "deployment.xsd"
 
@@ -21,7 +21,7 @@ def validate(path) -> subprocess.CompletedProcess:
                           timeout=30)
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "deployment").glob("*.xml")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [*sorted((ROOT / "deployment").glob("*.xml")), SAMPLE], ids=lambda p: p.name)
 def test_validates_against_the_deployment_schema(path):
     r = validate(path)
     assert r.returncode == 0, r.stderr
@@ -54,7 +54,8 @@ def test_the_schema_takes_the_supported_shapes_and_refuses_others(tmp_path, body
 # whose every problem names its file (and line): never another exception, never a crash.
 
 PROBLEM = re.compile(r"^\S+(:\d+)?: ")
-FILES = sorted(p.name for p in DEPLOYMENT.glob("*.xml"))
+SOURCES = {p.name: p for p in [*DEPLOYMENT.glob("*.xml"), SAMPLE]}  # the sample includes nothing
+FILES = sorted(SOURCES)
 VALUES = ["", "x", "nan", "inf", "-inf", "-1", "0", "1e309", "99999999999999999999", "0x10", " ", "&amp;", "&lt;",
           "Include", "FRI", "LWRSim", "struct", "simple", "double", "long", "string", "boolean", "array",
           "PropertyBag", "Activity", "Properties", "Ports", "SlaveActivity", "PeriodicActivity", "ConnPolicy",
@@ -63,9 +64,10 @@ VALUES = ["", "x", "nan", "inf", "-inf", "-1", "0", "1e309", "999999999999999999
 
 @pytest.fixture(scope="module")
 def deployment_copy(tmp_path_factory):
+    safedoor.register_sample_components()  # the sample deployment's Counter and Adder
     d = tmp_path_factory.mktemp("deployment")
     for f in FILES:
-        shutil.copy(DEPLOYMENT / f, d / f)
+        shutil.copy(SOURCES[f], d / f)
     return d
 
 
@@ -86,7 +88,7 @@ def test_mutated_deployment_files_load_or_are_refused_naming_file_and_line(deplo
     @hypothesis.given(data=st.data())
     def fuzz(data):
         name = data.draw(st.sampled_from(FILES), label="file")
-        original = (DEPLOYMENT / name).read_bytes()
+        original = SOURCES[name].read_bytes()
         text = original.decode()
         kind = data.draw(st.sampled_from(["flip", "truncate", "value", "line"]), label="mutation")
         if kind == "flip":  # ASCII bytes: a file that is not UTF-8 has its own test below
@@ -122,7 +124,7 @@ def test_mutated_deployment_files_load_or_are_refused_naming_file_and_line(deplo
 
 def test_a_deployment_file_that_is_not_utf8_is_refused_naming_file_and_line(tmp_path):
     bad = tmp_path / "latin1.xml"
-    bad.write_bytes((DEPLOYMENT / "sample_counter.xml").read_bytes().replace(b'type="Counter"', b'type="Count\xe9r"', 1))
+    bad.write_bytes(SAMPLE.read_bytes().replace(b'type="Counter"', b'type="Count\xe9r"', 1))
     _load_contract(bad)
 
 

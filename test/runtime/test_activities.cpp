@@ -5,7 +5,8 @@
 
 #include "runtime/activity.hpp"
 #include "runtime/lockstep_executor.hpp"
-#include "test_components.hpp"
+#include "samples/adder.hpp"
+#include "samples/counter.hpp"
 
 using namespace safedoor;
 

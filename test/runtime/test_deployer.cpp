@@ -5,7 +5,7 @@
 #include <map>
 
 #include "runtime/deployment.hpp"
-#include "test_components.hpp"
+#include "samples/register.hpp"
 
 using namespace safedoor;
 namespace fs = std::filesystem;
@@ -13,11 +13,11 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Registered : ::testing::Environment {
-  void SetUp() override { samples::register_test_components(); }
+  void SetUp() override { samples::register_components(); }
 };
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new Registered);
 
-std::string sample() { return std::string(SAFEDOOR_SOURCE_DIR) + "/deployment/sample_counter.xml"; }
+std::string sample() { return std::string(SAFEDOOR_SOURCE_DIR) + "/components/samples/sample_counter.xml"; }
 
 // Writes files into a fresh temporary folder and returns its path.
 fs::path write_files(const std::map<std::string, std::string>& files) {

@@ -8,7 +8,7 @@
 #include <new>
 
 #include "runtime/deployment.hpp"
-#include "test_components.hpp"
+#include "samples/register.hpp"
 
 
 using namespace safedoor;
@@ -45,8 +45,9 @@ TEST(NoAllocation, WriteAndReadOfFixedSizeSamples) {
 }
 
 TEST(NoAllocation, LockstepCyclesOfTheSampleDeployment) {
-  samples::register_test_components();
-  auto d = Deployment::load(std::string(SAFEDOOR_SOURCE_DIR) + "/deployment/sample_counter.xml", {}, RunMode::Lockstep);
+  samples::register_components();
+  auto d = Deployment::load(std::string(SAFEDOOR_SOURCE_DIR) + "/components/samples/sample_counter.xml", {},
+                            RunMode::Lockstep);
   ASSERT_TRUE(d->apply_auto());
   ASSERT_TRUE(d->step(0.01));  // warm up
   SAFEDOOR_REQUIRE_HEAP_COUNTER();

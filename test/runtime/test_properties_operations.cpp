@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "runtime/component.hpp"
-#include "test_components.hpp"
+#include "samples/counter.hpp"
 
 using namespace safedoor;
 

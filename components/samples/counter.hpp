@@ -1,4 +1,4 @@
-// Small components for the runtime's tests and the sample deployment: a counter and an adder.
+// Counter, a sample component (components/samples): the runtime's tests and the sample deployment use it.
 #pragma once
 #include <Eigen/Dense>
 
@@ -33,26 +33,5 @@ class Counter : public Component {
   OutputPort<double> time_out_{"time", "cycle time in seconds (simulated in lockstep)"};
   OutputPort<Eigen::Vector3d> vector_out_{"vector", "count times direction"};
 };
-
-// sum = gain * (a + b); `a` is an event port, so an event-driven Adder runs when `a` receives data.
-class Adder : public Component {
- public:
-  explicit Adder(const std::string& name);
-
- protected:
-  void updateHook(const Cycle& cycle) override;
-
- private:
-  double gain_ = 1.0;
-  int64_t updates_ = 0;
-  InputPort<double> a_{"a", "first addend"};
-  InputPort<double> b_{"b", "second addend"};
-  InputPort<Eigen::Vector3d> vector_in_{"vector_in", "a vector, passed through scaled by gain"};
-  OutputPort<double> sum_{"sum", "gain * (a + b)"};
-  OutputPort<Eigen::Vector3d> vector_out_{"vector_out", "gain * vector_in"};
-  OutputPort<double> updates_out_{"updates", "number of updates so far"};
-};
-
-void register_test_components();
 
 }  // namespace safedoor::samples

@@ -1,8 +1,6 @@
-#include "test_components.hpp"
+#include "samples/counter.hpp"
 
 #include <stdexcept>
-
-#include "runtime/factory.hpp"
 
 namespace safedoor::samples {
 
@@ -43,31 +41,5 @@ void Counter::updateHook(const Cycle& cycle) {
 void Counter::errorHook(const Cycle&) { ++error_cycles_; }
 
 void Counter::cleanupHook() { count_ = 0.0; }
-
-Adder::Adder(const std::string& name) : Component(name) {
-  add_property("gain", gain_, "factor applied to the sum").range(-1e6, 1e6);
-  add_event_port(a_);
-  add_port(b_);
-  add_port(vector_in_);
-  add_port(sum_);
-  add_port(vector_out_);
-  add_port(updates_out_);
-}
-
-void Adder::updateHook(const Cycle&) {
-  double a = 0.0, b = 0.0;
-  a_.read(a);
-  b_.read(b);
-  sum_.write(gain_ * (a + b));
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  if (vector_in_.read(v) != FlowStatus::NoData) vector_out_.write(gain_ * v);
-  updates_out_.write(static_cast<double>(++updates_));
-}
-
-void register_test_components() {
-  auto& f = ComponentFactory::instance();
-  f.add<Counter>("Counter", "sample component: counts its cycles (test/components)");
-  f.add<Adder>("Adder", "sample component: adds two inputs (test/components)");
-}
 
 }  // namespace safedoor::samples

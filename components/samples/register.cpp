@@ -1,0 +1,20 @@
+#include "samples/register.hpp"
+
+#include <mutex>
+
+#include "runtime/factory.hpp"
+#include "samples/adder.hpp"
+#include "samples/counter.hpp"
+
+namespace safedoor::samples {
+
+void register_components() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    auto& f = ComponentFactory::instance();
+    f.add<Counter>("Counter", "sample component: counts its cycles (components/samples)");
+    f.add<Adder>("Adder", "sample component: adds two inputs (components/samples)");
+  });
+}
+
+}  // namespace safedoor::samples
