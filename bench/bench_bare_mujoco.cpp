@@ -1,12 +1,13 @@
-// The floor under the lockstep door opening: the same MuJoCo scene (door_scene.hpp, default
-// parameters, 0.5 ms step, the emulator's integrator and joint friction) stepped with no components
-// and no FRI. The arm is gravity-compensated through qfrc_applied (qfrc_bias after mj_step1, the
+// The floor under the lockstep door opening: the same MuJoCo model (the emulator's ArmPhysics builds it
+// from SceneConfig's defaults: door_scene.hpp's default scene, 0.5 ms step, the emulator's integrator and
+// joint friction) stepped with no components and no FRI: bare mj_step1/mj_step2 on a copy of it. The arm is gravity-compensated through qfrc_applied (qfrc_bias after mj_step1, the
 // emulator's step1/law/step2 pattern) and dragged by the weld, while a hinge torque (a PD law on a
 // 4.5 deg/s ramp: 90 deg in 20 s, as the task) opens the door, so the box is met and pushed as in the run.
 // Then the model's profile: MuJoCo's stage timers, contacts by geom pair, constraint rows, solver
 // iterations, and the same run with a few model settings changed in memory (the files stay as they are).
 //
 //   bench_bare_mujoco [--seconds S] [--root DIR] [--no-variants] [--json FILE]
+#include "lwr_sim/arm_physics.hpp"
 #include "lwr_sim/door_scene.hpp"
 #include "runtime/activity.hpp"
 
@@ -27,9 +28,6 @@ using namespace safedoor;
 
 namespace {
 
-// The emulator's defaults (components/lwr_sim/lwr_sim.cpp): dry and viscous joint friction.
-constexpr double kJointFriction[7] = {0.3, 0.3, 0.2, 0.2, 0.2, 0.1, 0.1};
-constexpr double kJointViscous = 0.05;
 constexpr double kDoorSpeed = 4.5 * M_PI / 180.0;  // rad/s
 constexpr double kDoorStiffness = 500.0;           // Nm/rad, tracking the planned angle
 constexpr double kDoorDamping = 100.0;             // Nm s/rad
@@ -124,22 +122,19 @@ int main(int argc, char** argv) {
     else if (a == "--no-variants") variants = false;
     else { std::fprintf(stderr, "usage: bench_bare_mujoco [--seconds S] [--root DIR] [--no-variants] [--json FILE]\n"); return 2; }
   }
-  sim::DoorSceneParams params;  // the defaults are the task's default scene
-  // The emulator's model settings (ArmPhysics): its integrator and joint friction.
-  const auto as_emulated = [&](mjModel* model) {
-    model->opt.integrator = mjINT_EULER;
-    for (int i = 0; i < 7; ++i) {
-      const int dof = model->jnt_dofadr[mj_name2id(model, mjOBJ_JOINT, sim::kArmJoints[i])];
-      model->dof_frictionloss[dof] = kJointFriction[i];
-      model->dof_damping[dof] = kJointViscous;
-    }
-    return model;
+  // The model as the emulator builds it (ArmPhysics, with LWRSim's defaults: SceneConfig's, the door scene's
+  // defaults being the task's default scene), copied out to be stepped bare.
+  const auto as_emulated = [&](bool every_pair) {
+    sim::SceneConfig config;
+    config.scene = "door";
+    config.models_dir = root + "/models";
+    config.door.every_pair = every_pair;
+    const sim::ArmPhysics physics(config);
+    return mj_copyModel(nullptr, physics.model());
   };
-  mjModel* m = as_emulated(sim::load_model_from_string(sim::build_door_scene_mjcf(params, root + "/models")));
-  sim::DoorSceneParams every = params;
-  every.every_pair = true;  // the scene before it listed the pairs that can touch: the old floor
-  mjModel* old = variants ? as_emulated(sim::load_model_from_string(sim::build_door_scene_mjcf(every, root + "/models")))
-                          : nullptr;
+  mjModel* m = as_emulated(false);
+  // The scene before it listed the pairs that can touch: the old floor.
+  mjModel* old = variants ? as_emulated(true) : nullptr;
 
   // The model as the emulator builds it, then with one setting changed at a time (in memory), and the
   // old scene. The runs are interleaved, three rounds, and each keeps its fastest: the machine's other

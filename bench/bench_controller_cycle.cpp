@@ -3,13 +3,15 @@
 // decodes and publishes it, runs its slaves TrajectoryGenerator (6)-(9) and CartesianImpedance
 // (10)-(14), encodes and sends the command. The bench plays the KRC: it sends a measurement (command
 // mode, JNT_IMP, a moving arm), waits until it is readable, times the FRI activity's cycle, and checks
-// the answer. Heap allocations inside the timed cycles are counted by a replaced operator new and malloc.
+// the answer. Heap allocations inside the timed cycles are counted by the tests' heap counter
+// (test/components/heap_counter.hpp: malloc interposed, where operator new and Eigen both end up).
 //
 //   bench_controller_cycle [--cycles N] [--root DIR] [--json FILE]
 #include "controllers/cartesian_types.hpp"
 #include "fri/fri_codec.hpp"
 #include "fri/fri_component.hpp"
-#include "fri/udp_socket.hpp"
+#include "heap_counter.hpp"
+#include "net/udp_socket.hpp"
 #include "kinematics/lwr_kinematics.hpp"
 #include "register_all.hpp"
 #include "runtime/activity.hpp"
@@ -23,41 +25,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
-#include <new>
 #include <string>
 #include <vector>
-
-// Heap counting. operator new is replaced (all forms end in these two); malloc is wrapped too,
-// because Eigen's dynamic matrices allocate with malloc directly; the two counts are disjoint.
-namespace {
-bool g_counting = false;
-long g_news = 0, g_mallocs = 0;
-}  // namespace
-#if !defined(__SANITIZE_ADDRESS__)
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting) ++g_mallocs;
-  return __libc_malloc(size);
-}
-static void* raw_malloc(std::size_t n) { return __libc_malloc(n); }
-#else
-static void* raw_malloc(std::size_t n) { return std::malloc(n); }  // AddressSanitizer owns malloc
-#endif
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_news;
-  if (void* p = raw_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  if (g_counting) ++g_news;
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 using namespace safedoor;
 
@@ -122,9 +91,9 @@ int main(int argc, char** argv) {
 
   // The KRC: a moving arm in command mode, JNT_IMP, 1000 poses along a joint-space sine, with its
   // flange frame and Jacobian from the URDF, as the emulator sends them.
-  fri::UdpSocket krc;
+  net::UdpSocket krc;
   krc.bind("127.0.0.1", 0);
-  const fri::UdpAddress to = fri::UdpAddress::resolve("127.0.0.1", fri_c->bound_port());
+  const net::UdpAddress to = net::UdpAddress::resolve("127.0.0.1", fri_c->bound_port());
   kinematics::LwrKinematics kin(root + "/models/lwr4plus.urdf", "flange");
   fri::FriMeasurement msr;
   msr.intf.state = fri::FriState::Command;
@@ -153,18 +122,9 @@ int main(int argc, char** argv) {
   c.velocity[2] = 0.01;
   const HostMatrix command = HostCodec<control::CartesianCommand>::to_host(c);
 
-  // The counters see allocations at all (volatile: the probes are not elided).
-  g_counting = true;
-  int* volatile probe_new = new int(1);
-  void* volatile probe_malloc = std::malloc(16);
-  g_counting = false;
-  delete probe_new;
-  std::free(probe_malloc);
-  if (g_news != 1) die("the operator new counter does not work");
-#if !defined(__SANITIZE_ADDRESS__)
-  if (g_mallocs != 1) die("the malloc counter does not work");
-#endif
-  g_news = g_mallocs = 0;
+  // The counter sees allocations at all (under AddressSanitizer, which owns malloc, it cannot).
+  if (heap::kAvailable && !heap::self_check()) die("the heap counter does not work");
+  long allocations = 0;
 
   const long warmup = std::min(1000L, cycles / 10);
   std::vector<double> t_us;
@@ -185,14 +145,14 @@ int main(int argc, char** argv) {
     pollfd p{fri_fd, POLLIN, 0};
     if (::poll(&p, 1, 1000) != 1) die("the measurement did not arrive");
 
-    g_counting = true;
+    heap::begin();
     const double t0 = now_us();
     act->step(sim_ns);
     const double t1 = now_us();
-    g_counting = false;
+    allocations += heap::end();
 
     if (i >= warmup) t_us.push_back(t1 - t0);
-    fri::UdpAddress from;
+    net::UdpAddress from;
     pollfd a{krc.fd(), POLLIN, 0};
     if (::poll(&a, 1, 1000) != 1) die("no answer");
     const ssize_t n = krc.receive(rx, from);
@@ -226,17 +186,17 @@ int main(int argc, char** argv) {
   std::printf("  parts (median/mean) decode %.2f us, TrajectoryGenerator %.2f us, CartesianImpedance %.2f us, "
               "encode %.2f us; the rest (recv, send, publish, ports) %.2f us\n",
               decode_us, tg_us, ci_us, encode_us, med - decode_us - tg_us - ci_us - encode_us);
-  std::printf("  heap allocations    %ld in %ld cycles (%.3f per cycle): operator new %ld, malloc %ld\n",
-              g_mallocs + g_news, total, static_cast<double>(g_mallocs + g_news) / total, g_news, g_mallocs);
+  std::printf("  heap allocations    %ld in %ld cycles (%.3f per cycle)%s\n", allocations, total,
+              static_cast<double>(allocations) / total, heap::kAvailable ? "" : " (not counted: AddressSanitizer)");
   if (!json.empty()) {
     if (FILE* f = std::fopen(json.c_str(), "w")) {
       std::fprintf(f,
                    "{\"cycles\": %ld, \"median_us\": %.3f, \"p99_us\": %.3f, \"p999_us\": %.3f, \"max_us\": %.3f,\n"
                    " \"decode_us\": %.3f, \"encode_us\": %.3f, \"trajectory_generator_us\": %.3f,\n"
-                   " \"cartesian_impedance_us\": %.3f, \"allocations\": %ld, \"operator_new\": %ld,\n"
+                   " \"cartesian_impedance_us\": %.3f, \"allocations\": %ld,\n"
                    " \"right_answers\": %ld, \"commanding\": %ld, \"total_cycles\": %ld}\n",
-                   cycles, med, p99, p999, mx, decode_us, encode_us, tg_us, ci_us, g_mallocs + g_news, g_news,
-                   right_answers, commanding, total);
+                   cycles, med, p99, p999, mx, decode_us, encode_us, tg_us, ci_us, allocations, right_answers,
+                   commanding, total);
       std::fclose(f);
     }
   }

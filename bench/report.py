@@ -224,8 +224,8 @@ it is readable, then times one cycle of the FRI component's activity: draining t
 the second finding it empty), decoding, publishing, the slaves TrajectoryGenerator and CartesianImpedance,
 encoding and `sendto` of the answer; the answer is then checked (reflected sequence, JNT_IMP flags). The
 task layer's command is written every 10 cycles outside the timed part, as the Python task does every 10
-ms. Allocations are counted inside the timed part by a replaced `operator new` and a wrapped `malloc` (Eigen
-allocates with `malloc`); the counters are proved to see allocations before the run. The parts are the
+ms. Allocations are counted inside the timed part by the tests' heap counter (`test/components/heap_counter.hpp`:
+`malloc` interposed, where `operator new` and Eigen both end up), proved to see one before the run. The parts are the
 codec's median in a loop and the slaves' mean cycle time from their activities: the computing (decode,
 both slaves, encode) takes {compute_us:.1f} µs of the {c['median_us']:.1f} µs median; the rest is the
 three socket calls, which the real deployment makes too. The cycle does the same work every time and

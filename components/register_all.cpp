@@ -7,6 +7,9 @@
 #ifdef SAFEDOOR_HAS_FRI
 #include "fri/register.hpp"
 #endif
+#ifdef SAFEDOOR_HAS_FAULT_PROXY
+#include "fault_proxy/register.hpp"
+#endif
 #ifdef SAFEDOOR_HAS_CONTROLLERS
 #include "controllers/register.hpp"
 #endif
@@ -27,6 +30,9 @@ void register_all_components() {
   std::call_once(once, [] {
 #ifdef SAFEDOOR_HAS_FRI
     fri::register_components();
+#endif
+#ifdef SAFEDOOR_HAS_FAULT_PROXY
+    faults::register_components();
 #endif
 #ifdef SAFEDOOR_HAS_CONTROLLERS
     control::register_components();

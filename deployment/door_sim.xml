@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The door experiment in one process, for lockstep runs: the KRC emulator (lwr_sim.xml) and the
      research controller (lwr_controller.xml), talking FRI 1.0 over the in-process datagram link: the
-     same datagrams as over UDP, through a queue in this process (components/fri/datagram_link.hpp).
+     same datagrams as over UDP, through a queue in this process (components/net/datagram_link.hpp).
      Set FRI.link and LWRSim.link to udp for loopback UDP instead. The task layer
      (python/safedoor/door_task.py) writes TrajectoryGenerator.command every task period. -->
 <properties>

@@ -1,4 +1,4 @@
-foreach(dir components runtime kinematics fri lwr_sim controllers)
+foreach(dir components runtime kinematics net fri fault_proxy lwr_sim controllers)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

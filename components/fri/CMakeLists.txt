@@ -8,14 +8,11 @@ add_library(safedoor_fri_codec STATIC
 target_include_directories(safedoor_fri_codec PUBLIC ${PROJECT_SOURCE_DIR}/components)
 target_link_libraries(safedoor_fri_codec PUBLIC Eigen3::Eigen)
 
-# The remote side: FRIComponent (one datagram answered per measurement) and its UDP socket,
-# which the emulator reuses for the KRC side.
+# The remote side: FRIComponent (one datagram answered per measurement) over a datagram link (net/), and
+# the peer lock both ends of the link apply (the emulator reuses it for the KRC side).
 add_library(safedoor_fri STATIC
-  udp_socket.cpp
   peer_lock.cpp
-  datagram_link.cpp in_process_link.cpp
   fri_component.cpp
   register.cpp
-  udp_fault_proxy.cpp register_fault_proxy.cpp
 )
-target_link_libraries(safedoor_fri PUBLIC safedoor_fri_codec safedoor_runtime)
+target_link_libraries(safedoor_fri PUBLIC safedoor_fri_codec safedoor_net safedoor_runtime)

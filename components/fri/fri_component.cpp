@@ -70,8 +70,8 @@ FRIComponent::FRIComponent(const std::string& name) : Component(name) {
       .validate([](const double& a) {
         return a < 1.0 ? Result::success() : Result::failure("1 would freeze the velocity estimate");
       });
-  add_property("link", link_kind_, std::string("how datagrams travel (datagram_link.hpp): ") + kLinkPropertyHelp)
-      .validate(link_kind_problem);
+  add_property("link", link_kind_, std::string("how datagrams travel (datagram_link.hpp): ") + net::kLinkPropertyHelp)
+      .validate(net::link_kind_problem);
 
   add_port(msr_jnt_pos_);
   add_port(msr_jnt_vel_);
@@ -104,11 +104,11 @@ std::string FRIComponent::handshake_outcome() const { return outcome_text(reques
 bool FRIComponent::configureHook() {
   cleanupHook();
   try {
-    krc_allowed_ = UdpAddress::resolve(krc_host_.empty() ? "0.0.0.0" : krc_host_, krc_port_);
+    krc_allowed_ = net::UdpAddress::resolve(krc_host_.empty() ? "0.0.0.0" : krc_host_, krc_port_);
   } catch (const std::exception& e) {
     return fail(std::string("krc_host/krc_port: ") + e.what());
   }
-  link_ = make_datagram_link(parse_link_kind(link_kind_));
+  link_ = net::make_datagram_link(net::parse_link_kind(link_kind_));
   try {
     link_->bind(local_host_, local_port_);
   } catch (const std::exception& e) {

@@ -36,7 +36,7 @@
 #include "fri/fri_status.hpp"
 #include "fri/fri_types.hpp"
 #include "fri/krc_state_machine.hpp"
-#include "fri/datagram_link.hpp"
+#include "net/datagram_link.hpp"
 #include "fri/peer_lock.hpp"
 #include "runtime/component.hpp"
 
@@ -94,13 +94,13 @@ class FRIComponent : public Component {
   std::string link_kind_ = "udp";
 
   // Link.
-  std::unique_ptr<DatagramLink> link_;
+  std::unique_ptr<net::DatagramLink> link_;
   char endpoint_[64] = {};  // "host:port" for messages, formatted at configure
   RxBuffer rx_bytes_{};
   CommandBytes tx_bytes_{};
   FriMeasurement rx_;   // decode scratch
   FriMeasurement msr_;  // newest valid measurement of this cycle
-  UdpAddress rx_from_, krc_, krc_allowed_;
+  net::UdpAddress rx_from_, krc_, krc_allowed_;
   PeerLock peer_;
   SequenceTracker seq_;
   RemoteModeRequester requester_;

@@ -10,7 +10,7 @@
 // The per-cycle calls neither allocate nor throw.
 #pragma once
 
-#include "fri/udp_socket.hpp"
+#include "net/udp_socket.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -22,32 +22,32 @@ class PeerLock {
   // No constraint, nothing locked: the first valid sender locks.
   void reset() noexcept { *this = PeerLock{}; }
   // Only `allowed` may lock; its INADDR_ANY host or port 0 mean any host or any port.
-  void reset(const UdpAddress& allowed) noexcept;
+  void reset(const net::UdpAddress& allowed) noexcept;
 
   // True when `from` is the locked peer, or, before the lock, within the constraint.
-  bool admits(const UdpAddress& from) const noexcept;
+  bool admits(const net::UdpAddress& from) const noexcept;
   // Locks to `from` if nothing is locked yet (call it with the source of a valid datagram).
-  void lock(const UdpAddress& from) noexcept;
+  void lock(const net::UdpAddress& from) noexcept;
   // Counts a datagram that admits() refused; the first one since reset is reported on stderr in
   // one line naming `who`, the sender and the peer (one write(2): no lock, no allocation).
-  void refuse(const UdpAddress& from, const char* who) noexcept;
+  void refuse(const net::UdpAddress& from, const char* who) noexcept;
 
   bool locked() const noexcept { return locked_; }
-  const UdpAddress& peer() const noexcept { return peer_; }  // valid once locked
+  const net::UdpAddress& peer() const noexcept { return peer_; }  // valid once locked
   std::uint64_t foreign() const noexcept { return foreign_; }
-  const UdpAddress& last_foreign() const noexcept { return last_foreign_; }
+  const net::UdpAddress& last_foreign() const noexcept { return last_foreign_; }
 
  private:
   std::uint32_t host_ = 0;  // network order; 0: any
   std::uint16_t port_ = 0;  // network order; 0: any
   bool locked_ = false;
-  UdpAddress peer_, last_foreign_;
+  net::UdpAddress peer_, last_foreign_;
   std::uint64_t foreign_ = 0;
 };
 
 // "a.b.c.d:port" into buf without allocating (for messages on the per-cycle path).
-void format_address(const UdpAddress& a, char* buf, std::size_t size) noexcept;
+void format_address(const net::UdpAddress& a, char* buf, std::size_t size) noexcept;
 // The IPv4 address as a number (a.b.c.d -> a*2^24 + b*2^16 + c*2^8 + d), for status records.
-std::uint32_t address_number(const UdpAddress& a) noexcept;
+std::uint32_t address_number(const net::UdpAddress& a) noexcept;
 
 }  // namespace safedoor::fri

@@ -1,7 +1,6 @@
 #include "fri/register.hpp"
 
 #include "fri/fri_component.hpp"
-#include "fri/udp_fault_proxy.hpp"
 #include "runtime/factory.hpp"
 
 namespace safedoor::fri {
@@ -9,7 +8,6 @@ namespace safedoor::fri {
 void register_components() {
   ComponentFactory::instance().add<FRIComponent>(
       "FRIComponent", "remote side of the KUKA FRI 1.0 link over UDP (components/fri)");
-  register_fault_proxy();
 }
 
 }  // namespace safedoor::fri

@@ -1,6 +1,6 @@
 #pragma once
 
 namespace safedoor::fri {
-// Registers FRIComponent and UdpFaultProxy in ComponentFactory::instance().
+// Registers FRIComponent in ComponentFactory::instance().
 void register_components();
 }  // namespace safedoor::fri

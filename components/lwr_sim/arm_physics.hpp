@@ -29,15 +29,15 @@
 
 namespace safedoor::sim {
 
-
 struct SceneConfig {
   std::string scene = "arm";  // "arm": models_dir/lwr4plus.xml alone; "door": door_scene.hpp
   std::string models_dir;
   DoorSceneParams door;       // door scene only; its timestep_s is overridden by timestep_s
   JointVector q0 = JointVector::Zero();  // arm scene only: the door scene has its own start
   double timestep_s = 0.0005;
-  JointVector coulomb_nm = JointVector::Zero();   // dof_frictionloss
-  JointVector viscous_nms = JointVector::Zero();  // dof_damping, added to the law's damping
+  // The friction the torque control leaves at each joint (see above); LWRSim's defaults.
+  JointVector coulomb_nm = (JointVector() << 0.3, 0.3, 0.2, 0.2, 0.2, 0.1, 0.1).finished();  // dof_frictionloss
+  JointVector viscous_nms = JointVector::Constant(0.05);  // dof_damping, added to the law's damping
 };
 
 // What a KRC reports about the arm (docs/fri-1.0-wire.md, robot data), at the present state.

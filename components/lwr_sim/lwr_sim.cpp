@@ -36,8 +36,8 @@ LWRSim::LWRSim(const std::string& name)
       position_stiffness_(JointVector::Constant(2000.0)),
       position_damping_(JointVector::Constant(0.7)),
       torque_limits_(lwr_torque_limits()),
-      joint_friction_nm_(joints(0.3, 0.3, 0.2, 0.2, 0.2, 0.1, 0.1)),
-      joint_viscous_nms_(JointVector::Constant(0.05)) {
+      joint_friction_nm_(SceneConfig{}.coulomb_nm),
+      joint_viscous_nms_(SceneConfig{}.viscous_nms) {
   add_property("scene", scene_, "'arm': models_dir/lwr4plus.xml alone; 'door': the cabinet door gripped "
                "(door_scene.hpp), started from its own start configuration")
       .validate([](const std::string& s) { return one_of(s, "arm", "door"); });
@@ -63,8 +63,8 @@ LWRSim::LWRSim(const std::string& name)
                "against the frame", "deg").range(0.0, 95.0);
   add_property("blocked_at_deg", blocked_at_deg_, "door scene: rigid stop at this door angle; 0 = none", "deg")
       .range(0.0, 170.0);
-  add_property("link", link_kind_, std::string("how FRI datagrams travel (fri/datagram_link.hpp): ") +
-               fri::kLinkPropertyHelp).validate(fri::link_kind_problem);
+  add_property("link", link_kind_, std::string("how FRI datagrams travel (net/datagram_link.hpp): ") +
+               net::kLinkPropertyHelp).validate(net::link_kind_problem);
   add_property("local_host", local_host_, "address the KRC side binds (127.0.0.1 for a remote on this host)");
   add_property("local_port", local_port_, "UDP port the KRC side binds; 0 = ephemeral (operation bound_port)")
       .range(0, 65535);
@@ -215,10 +215,10 @@ bool LWRSim::configure_physics() {
 }
 
 bool LWRSim::configure_link() {
-  link_ = fri::make_datagram_link(fri::parse_link_kind(link_kind_));
+  link_ = net::make_datagram_link(net::parse_link_kind(link_kind_));
   try {
     link_->bind(local_host_, local_port_);
-    remote_ = fri::UdpAddress::resolve(remote_host_, remote_port_);
+    remote_ = net::UdpAddress::resolve(remote_host_, remote_port_);
   } catch (const std::exception& e) {
     link_.reset();
     physics_.reset();

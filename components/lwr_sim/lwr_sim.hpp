@@ -1,7 +1,7 @@
 // LWRSim: the KUKA KRC + LWR4+ emulator (instance `LWRSim` in deployments), the real effector E of
 // the paper (section 3.1) in a KRC's place: MuJoCo physics of the arm (alone or gripping the
 // cabinet door), the KRC's joint impedance law (5), and the KRC's side of FRI 1.0 over UDP (or, property
-// link, the in-process link of fri/datagram_link.hpp for lockstep runs in one process), byte for byte
+// link, the in-process link of net/datagram_link.hpp for lockstep runs in one process), byte for byte
 // (docs/fri-1.0-wire.md), so that the controller could be pointed at a real KRC unchanged.
 //
 // Its PeriodicActivity is the FRI clock: Period must equal fri_period_s (refused otherwise).
@@ -54,7 +54,7 @@
 #include "fri/fri_codec.hpp"
 #include "fri/krc_state_machine.hpp"
 #include "fri/link_quality.hpp"
-#include "fri/datagram_link.hpp"
+#include "net/datagram_link.hpp"
 #include "fri/peer_lock.hpp"
 #include "kinematics/lwr_kinematics.hpp"
 #include "lwr_sim/arm_physics.hpp"
@@ -155,8 +155,8 @@ class LWRSim : public Component {
   std::normal_distribution<double> noise_{0.0, 1.0};
 
   // Link.
-  std::unique_ptr<fri::DatagramLink> link_;
-  fri::UdpAddress remote_, rx_from_;
+  std::unique_ptr<net::DatagramLink> link_;
+  net::UdpAddress remote_, rx_from_;
   fri::PeerLock peer_;
   RxBuffer rx_bytes_{};
   fri::MeasurementBytes tx_bytes_{};

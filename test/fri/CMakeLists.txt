@@ -4,9 +4,5 @@ safedoor_add_gtest(test_fri_codec
   LIBS safedoor_fri_codec)
 # FRIComponent against a fake KRC on loopback UDP.
 safedoor_add_gtest(test_fri_component SOURCES test_fri_component.cpp LIBS safedoor_fri safedoor_heap_counter)
-# UdpFaultProxy (fault injection) between a fake KRC and a fake remote.
-safedoor_add_gtest(test_udp_fault_proxy SOURCES test_udp_fault_proxy.cpp LIBS safedoor_fri safedoor_heap_counter)
-# The in-process datagram link: loopback UDP's behaviour without the kernel.
-safedoor_add_gtest(test_in_process_link SOURCES test_in_process_link.cpp LIBS safedoor_fri safedoor_heap_counter)
 # The controllers as FRIComponent's slaves run in the KRC's cycle, in real time as in lockstep.
 safedoor_add_gtest(test_krc_cycle SOURCES test_krc_cycle.cpp LIBS safedoor_fri safedoor_controllers)

@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "fri/fri_codec.hpp"
-#include "fri/udp_socket.hpp"
+#include "net/udp_socket.hpp"
 
 namespace safedoor::fri {
 
@@ -39,7 +39,7 @@ class FakeKrc {
     msr.cmd_jnt_pos_fri_offset = ramp(0.01, 0.001);
   }
 
-  void aim_at(std::uint16_t port) { remote_ = UdpAddress::resolve("127.0.0.1", port); }
+  void aim_at(std::uint16_t port) { remote_ = net::UdpAddress::resolve("127.0.0.1", port); }
   std::uint16_t port() const { return socket_.local_port(); }
 
   // Sends `msr` with the next sendSeqCount (or the one given).
@@ -63,7 +63,7 @@ class FakeKrc {
   // One answer, decoded; false when none comes within the wait.
   bool receive(FriCommand& out, int wait_ms = 1000) {
     if (!wait_readable(socket_.fd(), wait_ms)) return false;
-    UdpAddress from;
+    net::UdpAddress from;
     const ssize_t n = socket_.receive(rx_, from);
     return n > 0 && decode_command(rx_.data(), static_cast<std::size_t>(n), out) == DecodeStatus::Ok;
   }
@@ -77,8 +77,8 @@ class FakeKrc {
   FriMeasurement msr;
 
  private:
-  UdpSocket socket_;
-  UdpAddress remote_;
+  net::UdpSocket socket_;
+  net::UdpAddress remote_;
   MeasurementBytes bytes_{};
   std::array<std::uint8_t, 2048> rx_{};
   std::uint16_t seq_ = 100;

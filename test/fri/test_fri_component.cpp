@@ -4,7 +4,7 @@
 
 #include "fri/fri_codec.hpp"
 #include "fri/register.hpp"
-#include "fri/udp_socket.hpp"
+#include "net/udp_socket.hpp"
 #include "runtime/activity.hpp"
 #include "runtime/factory.hpp"
 #include "runtime/lockstep_executor.hpp"
@@ -581,7 +581,7 @@ TEST(FriComponentRealTime, OnItsOwnThreadItAnswersEveryMeasurementAndRunsOperati
 }
 
 TEST(FriComponentConfigure, ATakenPortIsRefusedNamingHostAndPort) {
-  UdpSocket squatter;
+  net::UdpSocket squatter;
   squatter.bind("127.0.0.1", 0);
   FRIComponent fri("FRI");
   ASSERT_TRUE(fri.set_property("local_port", Value(int64_t{squatter.local_port()})));
@@ -617,32 +617,6 @@ TEST(FriComponentFactory, RegistersAsFRIComponent) {
   ASSERT_TRUE(ComponentFactory::instance().has("FRIComponent"));
   auto c = ComponentFactory::instance().create("FRIComponent", "FRI");
   EXPECT_NE(c->port("estExtTcpFT"), nullptr);
-}
-
-TEST(UdpSocket, ReceiveNeverBlocksAndReportsTheWholeLengthOfALongDatagram) {
-  UdpSocket a, b;
-  a.bind("127.0.0.1", 0);
-  b.bind("127.0.0.1", 0);
-  std::array<std::uint8_t, 16> buf{};
-  UdpAddress from;
-  EXPECT_EQ(b.receive(buf, from), -1);
-  EXPECT_EQ(b.last_error(), 0);
-  std::array<std::uint8_t, 40> big{};
-  ASSERT_TRUE(a.send_to(b.local_address(), big));
-  ASSERT_TRUE(wait_readable(b.fd(), 1000));
-  EXPECT_EQ(b.receive(buf, from), 40);
-  EXPECT_EQ(from.port(), a.local_port());
-  EXPECT_EQ(from.to_string(), "127.0.0.1:" + std::to_string(a.local_port()));
-}
-
-TEST(UdpSocket, ABadHostIsRefusedNamingHostAndPort) {
-  UdpSocket s;
-  try {
-    s.bind("no.such.host", 4242);
-    FAIL() << "bind succeeded";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("no.such.host:4242"), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include "fri/fri_codec.hpp"
 #include "fri/fri_component.hpp"
 #include "fri/krc_state_machine.hpp"
-#include "fri/udp_socket.hpp"
+#include "net/udp_socket.hpp"
 #include "fri/register.hpp"
 #include "lwr_sim/lwr_sim.hpp"
 #include "lwr_sim/register.hpp"
@@ -66,8 +66,8 @@ inline bool wait_readable(int fd, int timeout_ms) {
 
 // A remote of the test's own: receives measurements, answers them when told to.
 struct TestRemote {
-  fri::UdpSocket socket;
-  fri::UdpAddress krc;
+  net::UdpSocket socket;
+  net::UdpAddress krc;
   std::array<std::uint8_t, 2048> rx{};
   fri::FriMeasurement msr;
   fri::RemoteModeRequester requester;

@@ -119,9 +119,9 @@ TEST(KrcRules, KrlDataAndSafetyLimitsAreThoseOfTheEmulatedKrlProgram) {
 TEST(KrcRules, CommandsFromAnotherSourceAreIgnoredCountedAndNamed) {
   Session s;
   s.enter_command_mode();
-  fri::UdpSocket spoofer;
+  net::UdpSocket spoofer;
   spoofer.bind("127.0.0.1", 0);
-  const fri::UdpAddress krc = fri::UdpAddress::resolve("127.0.0.1", s.rig.sim().bound_port());
+  const net::UdpAddress krc = net::UdpAddress::resolve("127.0.0.1", s.rig.sim().bound_port());
   for (int i = 0; i < 20; ++i) {
     s.rig.step(0.001);
     EXPECT_EQ(s.rig.sim().target().torque, JointVector::Zero());

@@ -4,7 +4,7 @@
 
 #include "fri/fri_codec.hpp"
 #include "fri/krc_state_machine.hpp"
-#include "fri/udp_socket.hpp"
+#include "net/udp_socket.hpp"
 #include "kinematics/lwr_kinematics.hpp"
 #include "runtime/activity.hpp"
 
@@ -109,9 +109,9 @@ TEST(LwrSimLink, MalformedDatagramsAreRefusedCountedAndDoNotDisturbTheArm) {
   rig.step(0.3);
   const JointVector q_before = rig.arm().q;
 
-  fri::UdpSocket stranger;
+  net::UdpSocket stranger;
   stranger.bind("127.0.0.1", 0);
-  const fri::UdpAddress krc = fri::UdpAddress::resolve("127.0.0.1", rig.sim().bound_port());
+  const net::UdpAddress krc = net::UdpAddress::resolve("127.0.0.1", rig.sim().bound_port());
   fri::FriCommand evil;
   evil.cmd_flags = fri::kFlagJntPos | fri::kFlagJntTrq | fri::kFlagJntStiff | fri::kFlagJntDamp;
   evil.jnt_pos = q_before + JointVector::Constant(1.0);

@@ -35,7 +35,7 @@
 // of slots; when the pool is full a datagram is forwarded at once instead (counted in pool_full).
 #pragma once
 
-#include "fri/datagram_link.hpp"
+#include "net/datagram_link.hpp"
 #include "runtime/component.hpp"
 
 #include <Eigen/Dense>
@@ -46,7 +46,7 @@
 #include <random>
 #include <string>
 
-namespace safedoor::fri {
+namespace safedoor::faults {
 
 class UdpFaultProxy : public Component {
  public:
@@ -135,9 +135,9 @@ class UdpFaultProxy : public Component {
 
   // Link.
   // Both of the kind `link` names (datagram_link.hpp), so the proxy sits in a UDP or an in-process loop.
-  std::unique_ptr<DatagramLink> krc_socket_;     // bound at krc_side_port: measurements in, commands out
-  std::unique_ptr<DatagramLink> remote_socket_;  // ephemeral: measurements out, commands in
-  UdpAddress remote_, krc_, from_;
+  std::unique_ptr<net::DatagramLink> krc_socket_;     // bound at krc_side_port: measurements in, commands out
+  std::unique_ptr<net::DatagramLink> remote_socket_;  // ephemeral: measurements out, commands in
+  net::UdpAddress remote_, krc_, from_;
   std::array<std::uint8_t, kMaxDatagram> rx_{};
 
   std::array<Slot, kSlots> slots_{};
@@ -150,7 +150,4 @@ class UdpFaultProxy : public Component {
   OutputPort<Stats> stats_out_{"stats", "counters since configure, in the order of stat_names()"};
 };
 
-// Registers UdpFaultProxy in ComponentFactory::instance() (register_fault_proxy.cpp).
-void register_fault_proxy();
-
-}  // namespace safedoor::fri
+}  // namespace safedoor::faults

@@ -21,11 +21,11 @@
 // a datagram sent while its receiver closes is lost, never written into freed memory.
 #pragma once
 
-#include "fri/datagram_link.hpp"
+#include "net/datagram_link.hpp"
 
 #include <cstdint>
 
-namespace safedoor::fri {
+namespace safedoor::net {
 
 namespace in_process {
 struct Endpoint;
@@ -70,4 +70,4 @@ class InProcessLink final : public DatagramLink {
   int last_error_ = 0;
 };
 
-}  // namespace safedoor::fri
+}  // namespace safedoor::net

@@ -1,4 +1,4 @@
-#include "fri/udp_socket.hpp"
+#include "net/udp_socket.hpp"
 
 #include <arpa/inet.h>
 #include <sys/socket.h>
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
-namespace safedoor::fri {
+namespace safedoor::net {
 namespace {
 
 std::string endpoint_text(const std::string& host, int port) {
@@ -114,4 +114,4 @@ ssize_t UdpSocket::receive(std::uint8_t* buf, std::size_t cap, UdpAddress& from)
   return n;
 }
 
-}  // namespace safedoor::fri
+}  // namespace safedoor::net

@@ -1,6 +1,6 @@
-#include "fri/datagram_link.hpp"
+#include "net/datagram_link.hpp"
 
-#include "fri/in_process_link.hpp"
+#include "net/in_process_link.hpp"
 
 #include <linux/sockios.h>
 #include <sys/ioctl.h>
@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace safedoor::fri {
+namespace safedoor::net {
 namespace {
 
 double clock_s(clockid_t id) noexcept {
@@ -78,4 +78,4 @@ std::unique_ptr<DatagramLink> make_datagram_link(LinkKind kind) {
   return std::make_unique<UdpLink>();
 }
 
-}  // namespace safedoor::fri
+}  // namespace safedoor::net

@@ -12,7 +12,7 @@
 #include <string>
 #include <sys/types.h>
 
-namespace safedoor::fri {
+namespace safedoor::net {
 
 // An IPv4 endpoint: what receive() reports as the sender and send_to() takes as the destination.
 struct UdpAddress {
@@ -80,4 +80,4 @@ class UdpSocket {
   int last_error_ = 0;
 };
 
-}  // namespace safedoor::fri
+}  // namespace safedoor::net

@@ -1,11 +1,11 @@
 // UdpFaultProxy between a fake KRC and a fake remote on loopback UDP, in lockstep: it forwards
 // both ways transparently, and drops, delays, reorders, duplicates and corrupts exactly as its
 // rates and seed say, without allocating per cycle.
-#include "fri/udp_fault_proxy.hpp"
+#include "fault_proxy/udp_fault_proxy.hpp"
 
+#include "fault_proxy/register.hpp"
 #include "fri/fri_codec.hpp"
-#include "fri/register.hpp"
-#include "fri/udp_socket.hpp"
+#include "net/udp_socket.hpp"
 #include "heap_counter.hpp"
 #include "runtime/activity.hpp"
 #include "runtime/factory.hpp"
@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace safedoor::fri {
+namespace safedoor::faults {
 namespace {
 
 bool wait_readable(int fd, int timeout_ms) {
@@ -33,7 +33,7 @@ class End {
  public:
   End() { socket.bind("127.0.0.1", 0); }
   // A datagram of `size` bytes whose first two carry `tag`.
-  void send_tagged(const UdpAddress& to, std::uint16_t tag, std::size_t size = 64) {
+  void send_tagged(const net::UdpAddress& to, std::uint16_t tag, std::size_t size = 64) {
     tx.fill(0x5a);
     tx[0] = static_cast<std::uint8_t>(tag);
     tx[1] = static_cast<std::uint8_t>(tag >> 8);
@@ -50,10 +50,10 @@ class End {
     }
     return out;
   }
-  UdpAddress address() const { return UdpAddress::resolve("127.0.0.1", socket.local_port()); }
+  net::UdpAddress address() const { return net::UdpAddress::resolve("127.0.0.1", socket.local_port()); }
 
-  UdpSocket socket;
-  UdpAddress from;
+  net::UdpSocket socket;
+  net::UdpAddress from;
   std::array<std::uint8_t, 4096> rx{}, tx{};
   std::size_t last_size = 0;
 };
@@ -68,7 +68,7 @@ class ProxyTest : public ::testing::Test {
     ASSERT_TRUE(proxy->configure()) << proxy->message();
     ASSERT_TRUE(proxy->start());
     ex.add(&activity);
-    to_proxy = UdpAddress::resolve("127.0.0.1", proxy->krc_side_port());
+    to_proxy = net::UdpAddress::resolve("127.0.0.1", proxy->krc_side_port());
   }
   // The KRC sends one measurement-sized datagram tagged `tag`; the proxy runs for `seconds`.
   void krc_sends(std::uint16_t tag, double seconds = 0.001) {
@@ -91,7 +91,7 @@ class ProxyTest : public ::testing::Test {
   Activity activity{*proxy, ActivitySpec::event_driven(0.0005)};
   LockstepExecutor ex;
   End krc, remote;
-  UdpAddress to_proxy;
+  net::UdpAddress to_proxy;
 };
 
 TEST_F(ProxyTest, WithoutFaultsItIsTransparentBothWays) {
@@ -100,12 +100,12 @@ TEST_F(ProxyTest, WithoutFaultsItIsTransparentBothWays) {
     krc_sends(i);
     ASSERT_EQ(remote.tags(), std::vector<int>{i});
     // The remote answers to where the measurement came from; the KRC gets it from where it sent.
-    remote.send_tagged(remote.from, static_cast<std::uint16_t>(1000 + i), kCommandSize);
+    remote.send_tagged(remote.from, static_cast<std::uint16_t>(1000 + i), fri::kCommandSize);
     wait_readable(proxy->event_fds().at(1), 1000);
     step(0.001);
     ASSERT_EQ(krc.tags(), std::vector<int>{1000 + i});
     EXPECT_EQ(krc.from, to_proxy);
-    EXPECT_EQ(krc.last_size, kCommandSize);
+    EXPECT_EQ(krc.last_size, fri::kCommandSize);
   }
   EXPECT_EQ(stat("msr_forwarded"), 20);
   EXPECT_EQ(stat("cmd_forwarded"), 20);
@@ -178,18 +178,18 @@ TEST_F(ProxyTest, NanCorruptionMakesTheDecoderRefuseTheMeasurement) {
   set("msr_corrupt_rate", Value(1.0));
   set("corrupt_mode", Value(std::string("nan")));
   start();
-  FriMeasurement m;
-  MeasurementBytes bytes;
+  fri::FriMeasurement m;
+  fri::MeasurementBytes bytes;
   for (int i = 0; i < 50; ++i) {
     m.send_seq_count = static_cast<std::uint16_t>(i);
-    encode_measurement(m, bytes);
+    fri::encode_measurement(m, bytes);
     ASSERT_TRUE(krc.socket.send_to(to_proxy, bytes));
     wait_readable(proxy->event_fds().at(0), 1000);
     step(0.001);
     ASSERT_TRUE(wait_readable(remote.socket.fd(), 1000));
     const ssize_t n = remote.socket.receive(remote.rx, remote.from);
-    FriMeasurement out;
-    EXPECT_EQ(decode_measurement(remote.rx.data(), static_cast<std::size_t>(n), out), DecodeStatus::NonFiniteValue);
+    fri::FriMeasurement out;
+    EXPECT_EQ(fri::decode_measurement(remote.rx.data(), static_cast<std::size_t>(n), out), fri::DecodeStatus::NonFiniteValue);
   }
   EXPECT_EQ(stat("msr_corrupted"), 50);
 }
@@ -253,7 +253,7 @@ TEST_F(ProxyTest, TheSameSeedGivesTheSameFaults) {
   ASSERT_TRUE(again->configure());
   ASSERT_TRUE(again->start());
   ex2.add(&a2);
-  const UdpAddress to2 = UdpAddress::resolve("127.0.0.1", again->krc_side_port());
+  const net::UdpAddress to2 = net::UdpAddress::resolve("127.0.0.1", again->krc_side_port());
   std::vector<int> second;
   for (std::uint16_t i = 0; i < 200; ++i) {
     krc.send_tagged(to2, i);
@@ -296,7 +296,7 @@ TEST_F(ProxyTest, ThePerCyclePathAllocatesNothing) {
     wait_readable(proxy->event_fds().at(0), 1000);
     if (!ex.step(0.001)) break;
     while (remote.socket.receive(remote.rx, remote.from) >= 0) {
-      remote.socket.send_to(remote.from, remote.rx.data(), kCommandSize);
+      remote.socket.send_to(remote.from, remote.rx.data(), fri::kCommandSize);
     }
   }
   EXPECT_EQ(heap::end(), 0);
@@ -312,7 +312,7 @@ TEST(ProxyConfigure, APeriodicActivityIsRefusedNamingTheNeed) {
 }
 
 TEST(ProxyConfigure, ATakenPortIsRefusedNamingHostAndPort) {
-  UdpSocket taken;
+  net::UdpSocket taken;
   taken.bind("127.0.0.1", 0);
   auto p = std::make_unique<UdpFaultProxy>("FaultProxy");
   ASSERT_TRUE(p->set_property("krc_side_port", Value(static_cast<int64_t>(taken.local_port()))));
@@ -340,4 +340,4 @@ TEST(ProxyFactory, RegistersAsUdpFaultProxy) {
 }
 
 }  // namespace
-}  // namespace safedoor::fri
+}  // namespace safedoor::faults

@@ -1,10 +1,10 @@
-// The in-process datagram link (fri/in_process_link.hpp) behaves as loopback UDP does: bytes and
+// The in-process datagram link (net/in_process_link.hpp) behaves as loopback UDP does: bytes and
 // sender addresses intact, taken addresses refused, datagrams to nobody or into a full queue lost,
 // oversize ones seen with their own length; it wakes the receiver's trigger and never allocates.
-#include "fri/in_process_link.hpp"
+#include "net/in_process_link.hpp"
 
 #include "fri/fri_codec.hpp"
-#include "fri/udp_socket.hpp"
+#include "net/udp_socket.hpp"
 #include "heap_counter.hpp"
 #include "runtime/event_trigger.hpp"
 
@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace safedoor::fri {
+namespace safedoor::net {
 namespace {
 
 UdpAddress at(const InProcessLink& l) { return UdpAddress::resolve("127.0.0.1", l.local_port()); }
@@ -25,11 +25,11 @@ TEST(InProcessLink, CarriesTheBytesAndTheSendersAddress) {
   b.bind("127.0.0.1", 0);
   ASSERT_NE(a.local_port(), 0);
   ASSERT_NE(a.local_port(), b.local_port());
-  FriMeasurement m;
+  fri::FriMeasurement m;
   m.send_seq_count = 4711;
   m.msr_jnt_pos << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7;
-  MeasurementBytes bytes;
-  encode_measurement(m, bytes);
+  fri::MeasurementBytes bytes;
+  fri::encode_measurement(m, bytes);
   ASSERT_TRUE(a.send_to(at(b), bytes));
 
   std::array<std::uint8_t, 2048> rx{};
@@ -37,8 +37,8 @@ TEST(InProcessLink, CarriesTheBytesAndTheSendersAddress) {
   ASSERT_EQ(b.receive(rx, from), static_cast<ssize_t>(bytes.size()));
   EXPECT_TRUE(std::equal(bytes.begin(), bytes.end(), rx.begin()));
   EXPECT_EQ(from, at(a));  // so the receiver can answer it, or refuse a foreign sender
-  FriMeasurement back;
-  ASSERT_EQ(decode_measurement(rx.data(), bytes.size(), back), DecodeStatus::Ok);
+  fri::FriMeasurement back;
+  ASSERT_EQ(fri::decode_measurement(rx.data(), bytes.size(), back), fri::DecodeStatus::Ok);
   EXPECT_EQ(back.send_seq_count, 4711);
   EXPECT_EQ(b.receive(rx, from), -1);  // nothing else waits
   EXPECT_EQ(b.last_error(), 0);
@@ -111,8 +111,8 @@ TEST(InProcessLink, AnOversizeDatagramKeepsItsLengthAndIsRefusedByTheDecoder) {
   const ssize_t n = b.receive(rx, from);
   EXPECT_EQ(n, 3000);  // recv(MSG_TRUNC): the datagram's own length, the buffer its first bytes
   EXPECT_EQ(rx[2047], 0x42);
-  FriCommand c;
-  EXPECT_EQ(decode_command(rx.data(), static_cast<std::size_t>(n), c), DecodeStatus::WrongSize);
+  fri::FriCommand c;
+  EXPECT_EQ(fri::decode_command(rx.data(), static_cast<std::size_t>(n), c), fri::DecodeStatus::WrongSize);
 }
 
 TEST(InProcessLink, WakesTheReceiversTriggerAndAllocatesNothingPerDatagram) {
@@ -122,7 +122,7 @@ TEST(InProcessLink, WakesTheReceiversTriggerAndAllocatesNothingPerDatagram) {
   b.bind("127.0.0.1", 0);
   EventTrigger trigger;
   b.set_wake_trigger(&trigger);
-  CommandBytes tx{};
+  fri::CommandBytes tx{};
   std::array<std::uint8_t, 2048> rx{};
   UdpAddress from;
   const UdpAddress to = at(b);
@@ -139,4 +139,4 @@ TEST(InProcessLink, WakesTheReceiversTriggerAndAllocatesNothingPerDatagram) {
 }
 
 }  // namespace
-}  // namespace safedoor::fri
+}  // namespace safedoor::net

@@ -1,4 +1,4 @@
-#include "fri/udp_fault_proxy.hpp"
+#include "fault_proxy/udp_fault_proxy.hpp"
 
 #include "fri/fri_types.hpp"
 #include "runtime/activity.hpp"
@@ -7,7 +7,7 @@
 #include <exception>
 #include <stdexcept>
 
-namespace safedoor::fri {
+namespace safedoor::faults {
 namespace {
 
 // Where the all-float parts begin (docs/fri-1.0-wire.md): a measurement's robot data, a command's
@@ -58,7 +58,7 @@ void UdpFaultProxy::add_direction_properties(const char* prefix, const char* wha
 
 UdpFaultProxy::UdpFaultProxy(const std::string& name) : Component(name) {
   add_property("link", link_kind_, std::string("how datagrams travel, on both sides (datagram_link.hpp): ") +
-               kLinkPropertyHelp).validate(link_kind_problem);
+               net::kLinkPropertyHelp).validate(net::link_kind_problem);
   add_property("local_host", local_host_, "address both sockets bind (dotted IPv4)");
   add_property("krc_side_port", krc_side_port_,
                "UDP port the KRC sends its measurements to (its remote_port); 0 = ephemeral, see "
@@ -118,10 +118,10 @@ bool UdpFaultProxy::configureHook() {
                   (a->kind() == ActivityKind::EventDriven ? " without a Timeout" : ""));
   }
   cleanupHook();
-  krc_socket_ = make_datagram_link(parse_link_kind(link_kind_));
-  remote_socket_ = make_datagram_link(parse_link_kind(link_kind_));
+  krc_socket_ = net::make_datagram_link(net::parse_link_kind(link_kind_));
+  remote_socket_ = net::make_datagram_link(net::parse_link_kind(link_kind_));
   try {
-    remote_ = UdpAddress::resolve(remote_host_, remote_port_);
+    remote_ = net::UdpAddress::resolve(remote_host_, remote_port_);
     krc_socket_->bind(local_host_, krc_side_port_);
     remote_socket_->bind(local_host_, 0);
   } catch (const std::exception& e) {
@@ -129,7 +129,7 @@ bool UdpFaultProxy::configureHook() {
     remote_socket_.reset();
     return fail(e.what());
   }
-  for (DatagramLink* l : {krc_socket_.get(), remote_socket_.get()}) {
+  for (net::DatagramLink* l : {krc_socket_.get(), remote_socket_.get()}) {
     if (l->wake_fd() >= 0) add_event_fd(l->wake_fd());
     else if (Activity* a = activity()) l->set_wake_trigger(&a->trigger());
   }
@@ -145,7 +145,7 @@ bool UdpFaultProxy::startHook() {
   krc_socket_->discard_waiting();
   remote_socket_->discard_waiting();
   for (Slot& s : slots_) s.use = Slot::Use::Free;
-  krc_ = UdpAddress{};
+  krc_ = net::UdpAddress{};
   return true;
 }
 
@@ -166,7 +166,7 @@ void UdpFaultProxy::updateHook(const Cycle& cycle) {
 }
 
 void UdpFaultProxy::receive_all(Direction dir, double now, bool active) noexcept {
-  DatagramLink& in = dir == kToRemote ? *krc_socket_ : *remote_socket_;
+  net::DatagramLink& in = dir == kToRemote ? *krc_socket_ : *remote_socket_;
   for (int i = 0; i < kMaxDatagramsPerCycle; ++i) {
     const ssize_t n = in.receive(rx_, from_);
     if (n < 0) break;
@@ -219,8 +219,8 @@ void UdpFaultProxy::corrupt(Direction dir, std::uint8_t* bytes, std::size_t size
   const bool nan = mode_ == Mode::Nan || (mode_ == Mode::Mixed && unit_(rng_) < 0.5);
   if (nan) {
     std::size_t begin = kHeaderSize;  // an unknown layout: any word after the header
-    if (dir == kToRemote && size == kMeasurementSize) begin = kMeasurementRobotData;
-    if (dir == kToKrc && size == kCommandSize) begin = kCommandRobotCommand;
+    if (dir == kToRemote && size == fri::kMeasurementSize) begin = kMeasurementRobotData;
+    if (dir == kToKrc && size == fri::kCommandSize) begin = kCommandRobotCommand;
     if (size >= begin + 4) {
       const std::size_t words = (size - begin) / 4;
       const std::size_t at = begin + 4 * std::uniform_int_distribution<std::size_t>(0, words - 1)(rng_);
@@ -301,4 +301,4 @@ bool UdpFaultProxy::chance(double rate) noexcept {
   return unit_(rng_) < rate;
 }
 
-}  // namespace safedoor::fri
+}  // namespace safedoor::faults

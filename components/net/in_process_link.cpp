@@ -1,4 +1,4 @@
-#include "fri/in_process_link.hpp"
+#include "net/in_process_link.hpp"
 
 #include "runtime/event_trigger.hpp"
 
@@ -11,7 +11,7 @@
 #include <mutex>
 #include <stdexcept>
 
-namespace safedoor::fri {
+namespace safedoor::net {
 namespace in_process {
 
 // The largest datagram UDP over IPv4 carries; a longer one is refused on send, as sendto does.
@@ -254,4 +254,4 @@ ssize_t InProcessLink::receive(std::uint8_t* buf, std::size_t cap, UdpAddress& f
   return end_->pop(buf, cap, from, received_sent_s_);
 }
 
-}  // namespace safedoor::fri
+}  // namespace safedoor::net

@@ -14,7 +14,7 @@
 #pragma once
 #include "runtime/result.hpp"
 
-#include "fri/udp_socket.hpp"
+#include "net/udp_socket.hpp"
 
 #include <array>
 #include <cstddef>
@@ -27,7 +27,7 @@ namespace safedoor {
 class EventTrigger;
 }
 
-namespace safedoor::fri {
+namespace safedoor::net {
 
 enum class LinkKind : std::uint8_t { Udp, InProcess };
 
@@ -82,4 +82,4 @@ class DatagramLink {
 
 std::unique_ptr<DatagramLink> make_datagram_link(LinkKind kind);
 
-}  // namespace safedoor::fri
+}  // namespace safedoor::net

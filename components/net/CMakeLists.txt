@@ -1,0 +1,8 @@
+# safedoor_net: datagram links, as the FRI component, the emulator and the fault proxy use them: a UDP socket
+# (the kernel) or an in-process queue (lockstep runs with every end in one process), chosen by name.
+add_library(safedoor_net STATIC
+  udp_socket.cpp
+  datagram_link.cpp
+  in_process_link.cpp)
+target_include_directories(safedoor_net PUBLIC ${PROJECT_SOURCE_DIR}/components)
+target_link_libraries(safedoor_net PUBLIC safedoor_runtime)
