@@ -9,6 +9,7 @@ import time
 from safedoor.cli import OneLineParser, fail
 
 PROG = "safedoor-deploy"
+SAMPLE_TYPES = ("Counter", "Adder")  # what --samples offers (components/samples/register.cpp)
 
 
 def _parse_set(text: str) -> tuple[str, str]:
@@ -91,6 +92,8 @@ def main(argv: list[str] | None = None) -> int:
         d = safedoor.Deployment.load(args.file, overrides=overrides, lockstep=args.lockstep)
     except safedoor.DeploymentError as e:
         for line in e.problems:
+            if not args.samples and any(f"unknown component type '{t}'" in line for t in SAMPLE_TYPES):
+                line += " (a sample component: add --samples)"
             print(line, file=sys.stderr)
         return 2
 

@@ -53,7 +53,7 @@ def test_the_sample_components_are_offered_only_with_samples(sample):
     assert "Counter" not in r.stdout and "Adder" not in r.stdout
     r = run(sample, "--lockstep", "--duration", "1")
     assert r.returncode == 2
-    assert "unknown component type 'Counter'" in r.stderr, r.stderr
+    assert "unknown component type 'Counter'" in r.stderr and "(a sample component: add --samples)" in r.stderr, r.stderr
 
 
 def test_malformed_file_gives_its_problems_and_status_2(tmp_path):
