@@ -1,7 +1,8 @@
-// A non-blocking IPv4 UDP socket for the FRI link, used by both ends: the FRI component (remote)
-// and the emulator (KRC). FRI is one datagram per millisecond each way (docs/fri-1.0-wire.md,
-// "General"), so the per-cycle calls never block, never allocate and never throw; only bind()
-// and UdpAddress::resolve(), called at configure time, may throw.
+// A non-blocking IPv4 UDP socket for the FRI link, used by both ends, the FRI component (remote)
+// and the emulator (KRC), and by the fault proxy between them (all through datagram_link.hpp).
+// FRI is one datagram per millisecond each way (docs/fri-1.0-wire.md, "General"), so the per-cycle
+// calls never block, never allocate and never throw; only bind() and UdpAddress::resolve(), called
+// at configure time, may throw.
 #pragma once
 
 #include <netinet/in.h>
