@@ -270,8 +270,8 @@ datagram link that `deployment/door_sim.xml` chooses (the same bytes through the
 the line "over loopback UDP" is the same run with `link="udp"`, bit for bit the same run
 (`test/python/test_datagram_links.py`). Set-up (loading, model
 compilation, inverse kinematics) is timed apart and left out of the loop's real-time factor. The floor is
-`bench_bare_mujoco`: the same scene and model settings as the emulator (semi-implicit Euler, the emulator's
-joint friction), stepped by `mj_step1`/`mj_step2` with the arm gravity-compensated through `qfrc_applied`
+`bench_bare_mujoco`: the model as the emulator's `ArmPhysics` builds it (the same scene, semi-implicit Euler,
+the emulator's joint friction), copied and stepped bare by `mj_step1`/`mj_step2` with the arm gravity-compensated through `qfrc_applied`
 and the door driven open along a 4.5 °/s ramp by a hinge torque, so it meets and pushes the box as in the
 task, for the same simulated time; the two are run alternately and each keeps its fastest of three.
 

@@ -36,8 +36,8 @@
 #include "fri/fri_status.hpp"
 #include "fri/fri_types.hpp"
 #include "fri/krc_state_machine.hpp"
-#include "net/datagram_link.hpp"
 #include "fri/peer_lock.hpp"
+#include "net/datagram_link.hpp"
 #include "runtime/component.hpp"
 
 #include <Eigen/Geometry>

@@ -54,12 +54,12 @@
 #include "fri/fri_codec.hpp"
 #include "fri/krc_state_machine.hpp"
 #include "fri/link_quality.hpp"
-#include "net/datagram_link.hpp"
 #include "fri/peer_lock.hpp"
 #include "kinematics/lwr_kinematics.hpp"
 #include "lwr_sim/arm_physics.hpp"
 #include "lwr_sim/scene_state.hpp"
 #include "lwr_sim/sim_status.hpp"
+#include "net/datagram_link.hpp"
 #include "runtime/component.hpp"
 
 #include <Eigen/Geometry>

@@ -5,10 +5,10 @@
 #include "fri/fri_codec.hpp"
 #include "fri/fri_component.hpp"
 #include "fri/krc_state_machine.hpp"
-#include "net/udp_socket.hpp"
 #include "fri/register.hpp"
 #include "lwr_sim/lwr_sim.hpp"
 #include "lwr_sim/register.hpp"
+#include "net/udp_socket.hpp"
 #include "runtime/deployment.hpp"
 
 #include <gtest/gtest.h>

@@ -4,8 +4,8 @@
 
 #include "fri/fri_codec.hpp"
 #include "fri/krc_state_machine.hpp"
-#include "net/udp_socket.hpp"
 #include "kinematics/lwr_kinematics.hpp"
+#include "net/udp_socket.hpp"
 #include "runtime/activity.hpp"
 
 #include <gtest/gtest.h>
