@@ -128,7 +128,14 @@ the same run made directly in one process ({st['direct_s']:.3f} s): {100 * st['o
 adds outside the run itself (scheduling, transfer, the durable write of each run), measured against the
 run's own time in the worker: {100 * st.get('engine_share', float('nan')):+.1f} %. The runs are CPU-bound, so any other load on
 the cores comes off the efficiency and into the overhead: both figures are only as good as the machine
-is idle (see the load above).
+is idle (see the load above). Every process is warmed up before its clock starts (the imports and one short
+run, as the engine does for each worker), and the direct runs are as many as each worker's. The CPU line
+depends far less on the load (CPU time still varies by some 10 % with the other processes' use of the
+caches): the run's own CPU time (its thread's) in a worker against the same run here, the CPU the engine
+spends beside each run (the workers' event loops, the client, scheduler and nannies, the durable
+writes), and the runs' share of all the CPU of the {st['workers']}-worker sweep ({st.get('cpu_efficiency', float('nan')):.2f}), which bounds
+the efficiency when every core is busy. The engine keeps distributed's housekeeping rare (its event-loop
+tick, memory and system monitors, profiler): by default they took about 12 % of a core beside 2 busy workers.
 """
 
 
@@ -364,8 +371,15 @@ def _video(info: dict, commands: dict, texts: dict, r: dict) -> str:
 {_load(info, 'video')}
 `--video` costs {extra:.1f} s on top of the {v['cli_plain_s']:.1f} s run, almost all of it after the run:
 {v['frames']} frames of {v['width']}x{v['height']} rendered by MuJoCo 2.2 in an OSMesa context (Mesa's
-llvmpipe, on the CPU, multisampled 4×) at {v['ms_per_frame']:.1f} ms a frame, and H.264 encoding by ffmpeg
-({v['render_encode_s']:.1f} s together, frames piped as they are rendered). During the run only the
+llvmpipe, on the CPU) at {v['ms_per_frame']:.1f} ms a frame ({v['cpu_ms_per_frame']:.1f} ms of CPU time on its
+threads), and H.264 encoding by ffmpeg ({v['render_encode_s']:.1f} s together; the frames are piped to ffmpeg as
+they are rendered, so that libx264, preset veryfast, encodes one while the next is drawn). The command took
+{v['cli_video_cpu_s']:.1f} s of CPU time with the video, {v['cli_plain_cpu_s']:.1f} s without. What a frame costs:
+llvmpipe's two rasterising threads do about four fifths of the work; multisampling (4×, llvmpipe's only
+count above none) about triples it, and is kept, as edges and the frame's thin seal stair-step without it; the
+light's shadow map is drawn at 1024 texels a side, not MuJoCo's 4096 (a third of the frame's time, for
+shadows that differ in 0.02 % of the pixels); the overlay is drawn on the resolved picture, which is read
+as RGBA. During the run only the
 SceneRecorder works, a 25 Hz activity copying one port sample: the run took {v['run_recorded_s']:.2f} s with it
 and {v['run_plain_s']:.2f} s without ({100 * (v['run_recorded_s'] / v['run_plain_s'] - 1):+.0f} %).
 """

@@ -22,14 +22,14 @@ class SceneRecorder : public Component {
   explicit SceneRecorder(const std::string& name);
 
  protected:
-  bool configureHook() override;
+  Result configureHook() override;
   void updateHook(const Cycle& cycle) override;
   void stopHook() override;
   void cleanupHook() override;
 
  private:
   static constexpr int kRow = 1 + sim::kSceneStateMaxQpos;  // time, then qpos
-  bool write_file(std::string& why) const;
+  Result write_file() const;
 
   std::string path_;
   int capacity_ = 30000;
