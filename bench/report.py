@@ -279,8 +279,8 @@ it is readable, then times one cycle of the FRI component's activity: draining t
 the second finding it empty), decoding, publishing, the slaves TrajectoryGenerator and CartesianImpedance,
 encoding and `sendto` of the answer; the answer is then checked (reflected sequence, JNT_IMP flags). The
 task layer's command is written every 10 cycles outside the timed part, as the Python task does every 10
-ms. Allocations are counted inside the timed part by a replaced `operator new` and a wrapped `malloc` (Eigen
-allocates with `malloc`); the counters are proved to see allocations before the run. The parts are the
+ms. Allocations are counted inside the timed part by the tests' heap counter (`test/components/heap_counter.hpp`:
+`malloc` interposed, where `operator new` and Eigen both end up), proved to see one before the run. The parts are the
 codec's median in a loop and the slaves' mean cycle time from their activities: the computing (decode,
 both slaves, encode) takes {compute_us:.1f} µs of the {c['median_us']:.1f} µs median; the rest is the
 three socket calls, which the real deployment makes too. The cycle does the same work every time and
@@ -325,8 +325,8 @@ datagram link that `deployment/door_sim.xml` chooses (the same bytes through the
 the line "over loopback UDP" is the same run with `link="udp"`, bit for bit the same run
 (`test/python/test_datagram_links.py`). Set-up (loading, model
 compilation, inverse kinematics) is timed apart and left out of the loop's real-time factor. The floor is
-`bench_bare_mujoco`: the same scene and model settings as the emulator (semi-implicit Euler, the emulator's
-joint friction), stepped by `mj_step1`/`mj_step2` with the arm gravity-compensated through `qfrc_applied`
+`bench_bare_mujoco`: the model as the emulator's `ArmPhysics` builds it (the same scene, semi-implicit Euler,
+the emulator's joint friction), copied and stepped bare by `mj_step1`/`mj_step2` with the arm gravity-compensated through `qfrc_applied`
 and the door driven open along a 4.5 °/s ramp by a hinge torque, so it meets and pushes the box as in the
 task, for the same simulated time; the two are run alternately and each keeps its fastest of three.
 

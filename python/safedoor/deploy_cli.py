@@ -9,6 +9,7 @@ import time
 from safedoor.cli import OneLineParser, fail
 
 PROG = "safedoor-deploy"
+SAMPLE_TYPES = ("Counter", "Adder")  # what --samples offers (components/samples/register.cpp)
 
 
 def _parse_set(text: str) -> tuple[str, str]:
@@ -66,12 +67,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--lockstep", action="store_true", help="simulated time, as fast as possible (needs --duration)")
     p.add_argument("--duration", type=float, metavar="S", help="run for S seconds (simulated with --lockstep)")
     p.add_argument("--list", action="store_true", help="list every component type with its interface and exit")
+    p.add_argument("--samples", action="store_true",
+                   help="also offer the sample components Counter and Adder (components/samples/sample_counter.xml)")
     p.add_argument("--final-json", metavar="FILE",
                    help="at the end, write every component's state and output ports' last values to FILE")
     args = p.parse_args(argv)
 
     import safedoor  # after parsing, so that --help works even without the extension
 
+    if args.samples:
+        safedoor.register_sample_components()
     if args.list:
         print(safedoor.describe_component_types(), end="")
         return 0
@@ -87,6 +92,8 @@ def main(argv: list[str] | None = None) -> int:
         d = safedoor.Deployment.load(args.file, overrides=overrides, lockstep=args.lockstep)
     except safedoor.DeploymentError as e:
         for line in e.problems:
+            if not args.samples and any(f"unknown component type '{t}'" in line for t in SAMPLE_TYPES):
+                line += " (a sample component: add --samples)"
             print(line, file=sys.stderr)
         return 2
 

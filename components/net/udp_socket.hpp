@@ -1,7 +1,8 @@
-// A non-blocking IPv4 UDP socket for the FRI link, used by both ends: the FRI component (remote)
-// and the emulator (KRC). FRI is one datagram per millisecond each way (docs/fri-1.0-wire.md,
-// "General"), so the per-cycle calls never block, never allocate and never throw; only bind()
-// and UdpAddress::resolve(), called at configure time, may throw.
+// A non-blocking IPv4 UDP socket for the FRI link, used by both ends, the FRI component (remote)
+// and the emulator (KRC), and by the fault proxy between them (all through datagram_link.hpp).
+// FRI is one datagram per millisecond each way (docs/fri-1.0-wire.md, "General"), so the per-cycle
+// calls never block, never allocate and never throw; only bind() and UdpAddress::resolve(), called
+// at configure time, may throw.
 #pragma once
 
 #include <netinet/in.h>
@@ -12,7 +13,7 @@
 #include <string>
 #include <sys/types.h>
 
-namespace safedoor::fri {
+namespace safedoor::net {
 
 // An IPv4 endpoint: what receive() reports as the sender and send_to() takes as the destination.
 struct UdpAddress {
@@ -80,4 +81,4 @@ class UdpSocket {
   int last_error_ = 0;
 };
 
-}  // namespace safedoor::fri
+}  // namespace safedoor::net
