@@ -23,8 +23,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
 
 from safedoor import video  # noqa: E402
-from safedoor.door_cli import (LogFile, door_parser, prepare_out, print_summary, run_options, run_params,  # noqa: E402
-                               scene_recording, video_options, write_outputs, write_video)
+from safedoor.door_cli import door_parser, prepare_out, run_one_phase, run_options, video_options  # noqa: E402
 from safedoor.door_task import run_door_closing  # noqa: E402
 
 PROG = "close_door.py"
@@ -42,19 +41,9 @@ def parse(argv):
 
 def main(argv=None) -> int:
     a, opts, vo = parse(argv)
-    opts.record_scene = scene_recording(vo)
-    log = LogFile(a.out)
-    try:
-        result = run_door_closing(opts, progress=lambda line: print(line, file=sys.stderr, flush=True),
-                                  on_row=log.on_row)
-    finally:
-        log.close()
-    write_outputs(a.out, result, run_params(a), f"closing from {a.start_angle:g} deg: {a.hinge} hinge, "
-                                                f"{a.door_width} m door, box {a.obstacle_mass} kg behind it")
-    print_summary(result.summary, a.out)
-    if vo and not write_video(PROG, vo, opts.scene, opts.record_scene, [video.Segment.of(result, opts.params)]):
-        return 1
-    return 1 if result.summary["stop_reason"] == "error" else 0
+    return run_one_phase(PROG, a, opts, vo, run_door_closing,
+                         f"closing from {a.start_angle:g} deg: {a.hinge} hinge, {a.door_width} m door, "
+                         f"box {a.obstacle_mass} kg behind it")
 
 
 if __name__ == "__main__":

@@ -22,8 +22,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
 
 from safedoor import video  # noqa: E402
-from safedoor.door_cli import (LogFile, door_parser, prepare_out, print_summary, run_options, run_params,  # noqa: E402
-                               scene_recording, video_options, write_outputs, write_video)
+from safedoor.door_cli import door_parser, prepare_out, run_one_phase, run_options, video_options  # noqa: E402
 from safedoor.door_task import run_door_opening  # noqa: E402
 
 PROG = "open_door.py"
@@ -40,19 +39,8 @@ def parse(argv):
 
 def main(argv=None) -> int:
     a, opts, vo = parse(argv)
-    opts.record_scene = scene_recording(vo)
-    log = LogFile(a.out)
-    try:
-        result = run_door_opening(opts, progress=lambda line: print(line, file=sys.stderr, flush=True),
-                                  on_row=log.on_row)
-    finally:
-        log.close()
-    s = result.summary
-    write_outputs(a.out, result, run_params(a), f"{a.hinge} hinge, {a.door_width} m door, box {a.obstacle_mass} kg")
-    print_summary(s, a.out)
-    if vo and not write_video(PROG, vo, opts.scene, opts.record_scene, [video.Segment.of(result, opts.params)]):
-        return 1
-    return 1 if s["stop_reason"] == "error" else 0
+    return run_one_phase(PROG, a, opts, vo, run_door_opening,
+                         f"{a.hinge} hinge, {a.door_width} m door, box {a.obstacle_mass} kg")
 
 
 if __name__ == "__main__":

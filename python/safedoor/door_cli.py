@@ -210,3 +210,22 @@ def write_video(prog: str, vo, scene: DoorScene, recording: SceneRecording, segm
     print(f"wrote {vo.path}: {r.frames} frames {vo.width}x{vo.height} at {vo.fps:g} fps, {r.ms_per_frame:.1f} ms "
           f"a frame ({r.cpu_ms_per_frame:.1f} ms CPU), {r.total_s:.1f} s with encoding{still}")
     return True
+
+
+def run_one_phase(prog: str, a: argparse.Namespace, opts: RunOptions, vo, run, title: str) -> int:
+    """A script's single opening or closing: run(opts, progress=, on_row=) with the scene recorded for the
+    video, log.csv as it goes, then summary.json, the figure, the console lines and the video. Exit status:
+    1 when the run ended in error or the video failed, else 0."""
+    from safedoor import video
+
+    opts.record_scene = scene_recording(vo)
+    log = LogFile(a.out)
+    try:
+        result = run(opts, progress=lambda line: print(line, file=sys.stderr, flush=True), on_row=log.on_row)
+    finally:
+        log.close()
+    write_outputs(a.out, result, run_params(a), title)
+    print_summary(result.summary, a.out)
+    if vo and not write_video(prog, vo, opts.scene, opts.record_scene, [video.Segment.of(result, opts.params)]):
+        return 1
+    return 1 if result.summary["stop_reason"] == "error" else 0

@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass
 
 from safedoor.limits import BLOCKED_STOPS
+from safedoor.link import DIAGNOSTICS_LEVELS
 
 POINT_COLUMNS = ["stiffness", "damping", "ramp", "safe", "worst_diagnostics_level", "worst_speed_ratio", "worst_speed_ratio_1ms",
                  "worst_force_ratio", "worst_force_ratio_1ms", "worst_first_contact_force_n", "worst_stop_overshoot_n",
@@ -32,7 +33,7 @@ def _nanmax(values) -> float:
 
 def worst_level(levels) -> str:
     """The worst of Diagnostics' levels OK < WARN < ERROR ("" for a run that raised counts as nothing)."""
-    order = ["", "OK", "WARN", "ERROR"]
+    order = ["", *DIAGNOSTICS_LEVELS]
     return max((lv if lv in order else "" for lv in levels), key=order.index, default="")
 
 
