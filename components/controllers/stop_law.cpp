@@ -47,4 +47,23 @@ Eigen::Isometry3d relieved_desired(const Eigen::Isometry3d& desired, const Eigen
   return d;
 }
 
+Eigen::Isometry3d speed_bounded_desired(const Eigen::Isometry3d& desired, const Eigen::Isometry3d& measured,
+                                        const Vector6& velocity_e, const Vector6& commanded, const Vector6& wrench_e,
+                                        const Vector6& force_limit, const Vector6& stiffness, const Vector6& damping,
+                                        double factor) noexcept {
+  Eigen::Isometry3d d = desired;
+  if (!(factor > 0.0)) return d;
+  const Eigen::Vector3d lead = measured.linear().transpose() * (desired.translation() - measured.translation());
+  for (int i = 0; i < 3; ++i) {
+    if (force_limit[i] == 0.0 || !(stiffness[i] > 0.0)) continue;
+    const double sense = force_limit[i] > 0.0 ? 1.0 : -1.0;
+    const double speed = sense * velocity_e[i], allowed = factor * sense * commanded[i];
+    if (!(allowed > 0.0) || speed <= allowed) continue;
+    const double lead_max = (damping[i] * speed + sense * wrench_e[i]) / stiffness[i];
+    const double cut = sense * lead[i] - lead_max;
+    if (cut > 0.0) d.translation() -= measured.linear().col(i) * (sense * cut);
+  }
+  return d;
+}
+
 }  // namespace safedoor::control

@@ -31,6 +31,14 @@ Eigen::Isometry3d relieved_desired(const Eigen::Isometry3d& desired, const Eigen
                                    const Vector6& wrench_e, const Vector6& force_limit, const Vector6& stiffness,
                                    double gain) noexcept;
 
+// D moved back along E's axes with a force limit where the tool, moving in the limit's sense, is faster
+// than factor * the commanded speed: the spring's lead is cut to what the damper and the resisting force
+// take, K (D - x) <= B x' + f, so that the tool accelerates no further (a catch's release, a door that gives).
+Eigen::Isometry3d speed_bounded_desired(const Eigen::Isometry3d& desired, const Eigen::Isometry3d& measured,
+                                        const Vector6& velocity_e, const Vector6& commanded, const Vector6& wrench_e,
+                                        const Vector6& force_limit, const Vector6& stiffness, const Vector6& damping,
+                                        double factor) noexcept;
+
 // Whether a command asks for the law: any non-zero force limit.
 inline bool bounds_force(const CartesianCommand& c) noexcept { return (c.force_limit.array() != 0.0).any(); }
 

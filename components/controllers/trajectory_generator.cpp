@@ -25,6 +25,10 @@ TrajectoryGenerator::TrajectoryGenerator(const std::string& name) : Component(na
   add_property("force_relief_lead_s", force_relief_lead_s_,
                "stop law: the force is relieved where it will exceed F_l this long ahead at its present rate", "s")
       .range(0.0, 0.1);
+  add_property("speed_bound_factor", speed_bound_factor_,
+               "stop law: where the tool is faster than this times the commanded speed, the spring's lead is cut "
+               "to what the damper and the resisting force take (0: off)", "")
+      .range(0.0, 10.0);
   add_port(command_in_);
   add_port(flange_in_);
   add_port(wrench_in_);
@@ -35,6 +39,7 @@ TrajectoryGenerator::TrajectoryGenerator(const std::string& name) : Component(na
 Result TrajectoryGenerator::startHook() {
   have_command_ = false;
   have_wrench_previous_ = false;
+  have_position_previous_ = false;
   have_desired_ = false;
   since_sample_s_ = 0.0;
   command_ = CartesianCommand{};
@@ -75,6 +80,20 @@ void TrajectoryGenerator::relieve(const Eigen::Isometry3d& measured, const Vecto
   const Vector6 ahead = anticipated_wrench(wrench_e, previous, lead_over_dt, command_.force_limit);
   setpoint_.desired = relieved_desired(setpoint_.desired, measured, ahead, command_.force_limit,
                                        setpoint_.stiffness, force_relief_gain_);
+}
+
+void TrajectoryGenerator::bound_speed(const Eigen::Isometry3d& measured, const Vector6& wrench_e,
+                                      double dt_s) noexcept {
+  const Eigen::Vector3d position = measured.translation();
+  const bool have_speed = have_position_previous_ && dt_s > 0.0;
+  Vector6 velocity_e = Vector6::Zero();
+  if (have_speed) velocity_e.head<3>() = measured.linear().transpose() * (position - position_previous_) / dt_s;
+  position_previous_ = position;
+  have_position_previous_ = true;
+  if (!have_speed || !have_command_ || !bounds_force(command_)) return;
+  setpoint_.desired = speed_bounded_desired(setpoint_.desired, measured, velocity_e, command_.velocity, wrench_e,
+                                            command_.force_limit, setpoint_.stiffness, setpoint_.damping,
+                                            speed_bound_factor_);
 }
 
 void TrajectoryGenerator::run(const Cycle& cycle, bool hold) noexcept {
@@ -127,6 +146,7 @@ void TrajectoryGenerator::run(const Cycle& cycle, bool hold) noexcept {
   setpoint_.desired = integrate_desired(setpoint_.desired, measured, law_velocity(velocity, wrench_e, have_wrench),
                                         dt);  // (8), with (18) every cycle under the stop law
   if (fresh && have_wrench) relieve(measured, wrench_e, dt);
+  if (fresh && have_wrench) bound_speed(measured, wrench_e, dt);
 
   setpoint_out_.write(setpoint_);
   watchdog_out_.write(tripped);

@@ -47,14 +47,16 @@ class TrajectoryGenerator : public Component {
   // The stop law: the velocity (8) integrates, and D relieved, from this cycle's measured wrench.
   Vector6 law_velocity(const Vector6& velocity, const Vector6& wrench_e, bool have_wrench) const noexcept;
   void relieve(const Eigen::Isometry3d& measured, const Vector6& wrench_e, double dt_s) noexcept;
+  void bound_speed(const Eigen::Isometry3d& measured, const Vector6& wrench_e, double dt_s) noexcept;
 
   // Properties.
   double watchdog_s_ = 0.05;
   Vector6 initial_stiffness_ = Vector6::Zero();
   Vector6 initial_damping_ = Vector6::Zero();
   bool compliant_follow_measured_ = true;
-  double force_relief_gain_ = 0.5;
+  double force_relief_gain_ = 1.0;
   double force_relief_lead_s_ = 0.002;
+  double speed_bound_factor_ = 1.0;
 
   // State.
   CartesianCommand command_;  // the command in force
@@ -64,6 +66,8 @@ class TrajectoryGenerator : public Component {
   double since_sample_s_ = 0.0;  // Δι since the last new measurement
   Vector6 wrench_previous_ = Vector6::Zero();  // the stop law's force rate
   bool have_wrench_previous_ = false;
+  Eigen::Vector3d position_previous_ = Eigen::Vector3d::Zero();  // E's, for the stop law's speed
+  bool have_position_previous_ = false;
   ImpedanceSetpoint setpoint_;
   char why_[128] = {};
 

@@ -23,8 +23,8 @@ HingeModel HingeModel::from(const DoorKeys& k, double door_inertia_kgm2, double 
   if (k.blocked() && k.stop_stiffness > 0.0) {
     h.stop_rad = rad(k.blocked_at);
     h.stop_stiffness_nm_per_rad = k.stop_stiffness;
-    // Critically damped for the door alone: the contact neither bounces nor sticks.
-    h.stop_damping_nms = 2.0 * std::sqrt(k.stop_stiffness * door_inertia_kgm2);
+    // Hunt-Crossley: the damping grows with the penetration, so the contact force starts from zero.
+    h.stop_damping_s_per_rad = kStopDampingSPerRad;
   }
   if (h.sticky()) {
     // Explicit and stable: sqrt(k / I) * step = 0.5 for the door alone, critically damped.
@@ -44,7 +44,7 @@ double catch_torque(const HingeModel& h, double q) {
 
 double stop_torque(const HingeModel& h, double q, double qd) {
   if (h.stop_stiffness_nm_per_rad <= 0.0 || q <= h.stop_rad) return 0.0;
-  const double push = h.stop_stiffness_nm_per_rad * (q - h.stop_rad) + h.stop_damping_nms * qd;
+  const double push = h.stop_stiffness_nm_per_rad * (q - h.stop_rad) * (1.0 + h.stop_damping_s_per_rad * qd);
   return -std::max(push, 0.0);
 }
 

@@ -20,6 +20,13 @@
 
 namespace safedoor::sim {
 
+// A compliant stop's restitution e at the approach rate q'_0 (a rubber buffer met at v_max on a 0.4 m
+// door) gives Hunt-Crossley's damping (Lankarani-Nikravesh): lambda / k = 3 (1 - e^2) / (4 q'_0).
+constexpr double kStopRestitution = 0.5;
+constexpr double kStopReferenceRateRadPerS = 0.1;
+constexpr double kStopDampingSPerRad =
+    3.0 * (1.0 - kStopRestitution * kStopRestitution) / (4.0 * kStopReferenceRateRadPerS);
+
 struct HingeModel {
   double spring_nm_per_rad = 0.0;   // MuJoCo's joint stiffness (in the MJCF), here for the formulas
   double preload_nm = 0.0;          // closing torque at 0 deg
@@ -29,7 +36,7 @@ struct HingeModel {
   double catch_width_rad = 0.0;
   double stop_rad = 0.0;            // compliant stop at this angle (stop_stiffness > 0 only)
   double stop_stiffness_nm_per_rad = 0.0;  // 0: no compliant stop (none, or the joint's limit)
-  double stop_damping_nms = 0.0;
+  double stop_damping_s_per_rad = 0.0;  // Hunt-Crossley's lambda / k: push = k d (1 + this * d')
   double rest_rad_per_s = 0.005;    // below this rate the door is at rest: the breakaway holds it
   double stick_stiffness_nm_per_rad = 0.0;  // the anchor's spring while stuck (from inertia and step)
   double stick_damping_nms = 0.0;

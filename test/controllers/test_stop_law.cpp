@@ -99,7 +99,7 @@ TEST(StopLaw, GeneratorBrakesEveryCycleAndHoldsNoMoreThanFl) {
   const double at_limit = lead_z(r.step(20.0));
   EXPECT_NEAR(at_limit, lead_z(r.step(20.0)), 1e-15);  // F_l: D stands
   const double relieved = lead_z(r.step(30.0));        // 10 N above F_l: D comes back by gain * 10 N / K
-  EXPECT_NEAR(at_limit - relieved, 0.5 * 10.0 / 1000.0, 1e-12);
+  EXPECT_NEAR(at_limit - relieved, 1.0 * 10.0 / 1000.0, 1e-12);  // the default gain: all of the excess
 }
 
 TEST(StopLaw, GeneratorRelievesARisingForceBeforeItReachesFl) {
@@ -109,8 +109,26 @@ TEST(StopLaw, GeneratorRelievesARisingForceBeforeItReachesFl) {
   r.step(10.0);
   const double before = lead_z(r.setpoint.last);
   const double after = lead_z(r.step(16.0));  // 6 N a cycle: 28 N in 2 ms, 8 N above F_l
-  EXPECT_NEAR(before - after, 0.5 * 8.0 / 1000.0, 1e-12);
+  EXPECT_NEAR(before - after, 1.0 * 8.0 / 1000.0, 1e-12);
   EXPECT_NEAR(after, lead_z(r.step(16.0)), 1e-15);  // steady below F_l: D stands
+}
+
+TEST(StopLaw, CutsTheLeadOfAToolFasterThanCommanded) {
+  Isometry3d e = Isometry3d::Identity();
+  e.linear() = Eigen::AngleAxisd(0.5, Vector3d::UnitX()).toRotationMatrix();
+  const Isometry3d d = e * Eigen::Translation3d(0.0, 0.0, 0.02);  // 20 N ahead at 1000 N/m
+  const Vector6 limit = axis6(2, 20.0), k = axis6(2, 1000.0), b = axis6(2, 160.0), v_cmd = axis6(2, 0.04);
+  // 0.05 m/s against 0.04 commanded, resisted by 4 N: the spring may hold B v + f = 8 + 4 N, 12 mm.
+  const Isometry3d cut = speed_bounded_desired(d, e, axis6(2, 0.05), v_cmd, axis6(2, 4.0), limit, k, b, 1.0);
+  EXPECT_NEAR(spring_in_tool(e, cut)[2], 0.012, 1e-15);
+  EXPECT_NEAR(spring_in_tool(e, cut).head<2>().norm(), 0.0, 1e-15);
+  const auto unchanged = [&](const Isometry3d& out) { return (out.matrix() - d.matrix()).norm() < 1e-15; };
+  EXPECT_TRUE(unchanged(speed_bounded_desired(d, e, axis6(2, 0.039), v_cmd, axis6(2, 4.0), limit, k, b, 1.0)));
+  EXPECT_TRUE(unchanged(speed_bounded_desired(d, e, axis6(2, 0.05), v_cmd, axis6(2, 4.0), limit, k, b, 0.0)));
+  EXPECT_TRUE(unchanged(speed_bounded_desired(d, e, axis6(2, 0.05), v_cmd, axis6(2, 4.0), Vector6::Zero(), k, b, 1.0)));
+  EXPECT_TRUE(unchanged(speed_bounded_desired(d, e, axis6(2, 0.05), Vector6::Zero(), axis6(2, 4.0), limit, k, b, 1.0)));
+  // A lead already within what the damper and the door take is kept.
+  EXPECT_TRUE(unchanged(speed_bounded_desired(d, e, axis6(2, 0.05), v_cmd, axis6(2, 15.0), limit, k, b, 1.0)));
 }
 
 TEST(StopLaw, AnticipatesOnlyARisingResistingForce) {

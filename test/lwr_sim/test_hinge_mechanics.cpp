@@ -198,3 +198,19 @@ TEST(HingeMechanics, TheStopsStiffness) {
   EXPECT_NEAR(torque / hard, 20000.0, 1000.0);
   EXPECT_GT(torque / rigid, 2000.0) << "today's stop is a hard stop";
 }
+
+// A compliant stop's force starts from zero at contact and its damping grows with the penetration
+// (Hunt-Crossley): a door meeting it at speed feels no step, and the stop never pulls it back.
+TEST(HingeMechanics, TheStopsForceStartsFromZero) {
+  ss::DoorSceneParams p = door(20.0);
+  p.blocked_at = 30.0;
+  p.stop_stiffness = 10000.0;
+  const ss::HingeModel h = ss::HingeModel::from(p, 0.3);
+  const double stop = 30.0 * M_PI / 180.0, rate = 0.1;
+  EXPECT_EQ(ss::stop_torque(h, stop - 1e-6, rate), 0.0);
+  EXPECT_NEAR(ss::stop_torque(h, stop + 1e-9, rate), 0.0, 1e-4) << "no step at contact, whatever the speed";
+  const double d = 1e-3;  // 1 mrad in, approaching: spring plus damping; receding: less, never a pull
+  EXPECT_NEAR(-ss::stop_torque(h, stop + d, rate), 10000.0 * d * (1.0 + ss::kStopDampingSPerRad * rate), 1e-9);
+  EXPECT_LT(-ss::stop_torque(h, stop + d, -rate), 10000.0 * d);
+  EXPECT_GE(-ss::stop_torque(h, stop + d, -10.0), 0.0);
+}
