@@ -28,8 +28,10 @@ Vector6 anticipated_wrench(const Vector6& wrench_e, const Vector6& previous, dou
   Vector6 out = wrench_e;
   for (int i = 0; i < 3; ++i) {
     if (force_limit[i] == 0.0) continue;
+    const double sense = force_limit[i] > 0.0 ? 1.0 : -1.0;
+    if (sense * previous[i] < 0.0) continue;  // a force that pulled the tool along (a catch letting go): no stop
     const double ahead = wrench_e[i] + lead_over_dt * (wrench_e[i] - previous[i]);
-    out[i] = force_limit[i] > 0.0 ? std::max(wrench_e[i], ahead) : std::min(wrench_e[i], ahead);
+    out[i] = sense > 0.0 ? std::max(wrench_e[i], ahead) : std::min(wrench_e[i], ahead);
   }
   return out;
 }

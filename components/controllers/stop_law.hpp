@@ -21,7 +21,8 @@ Vector6 braked_velocity(const Vector6& velocity, const Vector6& wrench_e, const 
                         const Vector6& force_brake) noexcept;
 
 // The force to bound: on each axis with a force limit the measured wrench or, where the resisting force
-// rises, its value lead_over_dt cycles ahead at this cycle's rate (previous: the last cycle's wrench).
+// rises, its value lead_over_dt cycles ahead at this cycle's rate (previous: the last cycle's wrench). Only a
+// force that already resisted the motion is extrapolated: one that pulled the tool along and lets go is no stop.
 Vector6 anticipated_wrench(const Vector6& wrench_e, const Vector6& previous, double lead_over_dt,
                            const Vector6& force_limit) noexcept;
 

@@ -136,6 +136,9 @@ TEST(StopLaw, AnticipatesOnlyARisingResistingForce) {
   EXPECT_DOUBLE_EQ(anticipated_wrench(axis6(2, -16.0), axis6(2, -10.0), 2.0, limit)[2], -28.0);
   EXPECT_DOUBLE_EQ(anticipated_wrench(axis6(2, -10.0), axis6(2, -16.0), 2.0, limit)[2], -10.0);
   EXPECT_DOUBLE_EQ(anticipated_wrench(axis6(2, -16.0), axis6(2, -10.0), 2.0, Vector6::Zero())[2], -16.0);
+  // A force that pulled the tool along (the door closing onto it) and lets go rises fast, but is no stop.
+  EXPECT_DOUBLE_EQ(anticipated_wrench(axis6(2, 15.0), axis6(2, 1.0), 2.0, limit)[2], 15.0);
+  EXPECT_DOUBLE_EQ(anticipated_wrench(axis6(2, 1.0), axis6(2, -14.0), 2.0, axis6(2, 20.0))[2], 1.0);
 }
 
 TEST(StopLaw, WithoutForceLimitsTheGeneratorIgnoresTheForce) {
