@@ -15,7 +15,7 @@ JOBS ?= 2
 STAMP_APT := $(VENV)/.apt-ok
 STAMP_PY := $(VENV)/.python-ok
 
-.PHONY: all setup build lock results-table test test-cpp test-python test-sanitize demo study study-mechanics study-docs suite bench clean
+.PHONY: all setup build lock results-table test test-cpp test-python test-sanitize demo study study-docs suite bench clean
 
 all: build
 
@@ -86,19 +86,14 @@ demo: build
 	@echo "demo: see out/demo/paper_vs_defaults.png (the opening, Fig. 3, side by side), out/demo/paper/ and" \
 	      "out/demo/defaults/ (each: campaign.png, summary.json, 01-close/, 01-open/), out/demo/door.mp4 and out/demo/door.png"
 
-# Choosing K and B (docs/study.md): per law (the paper's and the bounded stop law) an adaptive search of a 3 x 4
-# grid (pruned: a point stops at its first failure) over the eight default doors and 24 drawn from the default
-# family, then each law's recommendation on 48 held-out doors (about 20-25 minutes on 2 busy cores); a second
-# run reuses the finished runs. Writes out/study only; `make study-docs` then copies its heatmap and recommendation to docs/.
-# `make study-mechanics`: the same over models/doors/study.toml (the default family and one with the hinge's
-# mechanics), into out/study-mechanics (docs/study.md, "Doors with mechanics").
+# Choosing K and B (docs/study.md): per law (the paper's and the bounded stop law) an adaptive search of a 3 x 3
+# grid (pruned: a point stops at its first failure) over the doors of models/doors/study.toml: its eight named
+# doors and 24 drawn from its two families (free doors, and doors with the hinge's mechanics), then each law's
+# recommendation on 48 held-out doors drawn with another seed; a second run reuses the finished runs. Writes
+# out/study only; `make study-docs` then copies its heatmap and recommendation to docs/.
 STUDY_LAWS ?= paper,bounded
-STUDY_ARGS ?= --stiffness 250,1000,4000 --damping 80,240,400,480 --law $(STUDY_LAWS) --sample 24 --seed 1 \
-              --validate 48 --validate-seed 2 --adaptive --prune
-STUDY_MECHANICS_ARGS ?= --scenarios models/doors/study.toml --stiffness 1000,2000,4000 --damping 240,400,600 \
+STUDY_ARGS ?= --scenarios models/doors/study.toml --stiffness 1000,2000,4000 --damping 80,200,400 \
               --law $(STUDY_LAWS) --sample 24 --seed 1 --validate 48 --validate-seed 2 --adaptive --prune
-study-mechanics: build
-	$(VPY) scripts/select_impedance.py $(STUDY_MECHANICS_ARGS) --out out/study-mechanics
 study: build
 	$(VPY) scripts/select_impedance.py $(STUDY_ARGS) --out out/study
 	@echo "study: see out/study/report.md, out/study/recommendation.json and out/study/heatmaps.png" \

@@ -37,10 +37,10 @@ def _rows(path: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
-def one(client, grid, doors, prune: bool, adaptive: bool, workers: int) -> dict:
+def one(client, grid, doors, prune: bool, adaptive: bool, workers: int, law: str) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         cfg = StudyConfig(grid=grid, doors=doors, limits=Limits(0.04, 10.0, 20.0, 0.10, 0.05), out=Path(tmp),
-                          workers=workers, quiet=True, prune=prune, adaptive=adaptive)
+                          workers=workers, quiet=True, prune=prune, adaptive=adaptive, laws=(law,))
         t0 = time.monotonic()
         with contextlib.redirect_stdout(io.StringIO()):
             status = run_study(cfg, client=client)
@@ -59,6 +59,7 @@ def main() -> None:
     p.add_argument("--damping", default="80,160,240,320,480")
     p.add_argument("--sample", type=int, default=0, help="doors drawn from the default family, besides the 8 named")
     p.add_argument("--workers", type=int, default=engine.default_workers())
+    p.add_argument("--law", choices=("paper", "bounded"), default="bounded")
     p.add_argument("--json", default=None)
     a = p.parse_args()
     grid = parse_grid(a.stiffness, a.damping, "0")
@@ -66,7 +67,7 @@ def main() -> None:
     load = os.getloadavg()[0]
     client = engine.connect(None, a.workers)
     try:
-        results = {name: one(client, grid, doors, prune, adaptive, a.workers) for name, prune, adaptive in MODES}
+        results = {name: one(client, grid, doors, prune, adaptive, a.workers, a.law) for name, prune, adaptive in MODES}
     finally:
         engine.close(client)
     full = results["full grid"]
@@ -78,7 +79,7 @@ def main() -> None:
 
     command = "python bench/bench_study_search.py " + " ".join(sys.argv[1:])
     note = (f"{len(DEFAULT_DOORS)} default doors" + (f" and {a.sample} drawn from the default family (seed 1)"
-                                                    if a.sample else "") + ", the paper's law and limits.")
+                                                    if a.sample else "") + f", the {a.law} law, the paper's limits.")
     write_json(a.json, {"command": command.strip(), "note": note, "grid": [list(grid.stiffness), list(grid.damping)],
                         "doors": len(doors), "workers": a.workers, "load_before": load, "nproc": os.cpu_count(),
                         "results": results})

@@ -5,7 +5,8 @@
 // cycle and on the measured force:
 //   - (18) brakes D's velocity from F_0 to F_l (a zero velocity at and beyond F_l);
 //   - while the resisting force exceeds F_l, D is pulled back towards E by gain (f - F_l) / K: the spring
-//     gives up the excess, which at a stop is the arm's momentum being decelerated through the grip.
+//     gives up the excess, which at a stop is the arm's momentum being decelerated through the grip;
+//   - while the tool is faster than commanded, the spring's lead is cut so that it accelerates no further.
 // Plain functions, allocation-free and noexcept (the 1 ms path).
 #pragma once
 #include "controllers/cartesian_types.hpp"

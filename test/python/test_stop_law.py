@@ -42,6 +42,47 @@ def test_the_bounded_law_opens_a_door_with_a_box_below_f_l():
     assert s["stop_reason"] == "angle" and s["peak_force_z_n"] < StrategyParams().f_limit_n
 
 
+class WithSpeedBound(DoorScene):
+    """A scene whose trajectory generator runs the stop law's speed bound at a factor (0: off)."""
+
+    def __init__(self, factor: float, **keys):
+        super().__init__(**keys)
+        self.factor = factor
+
+    def overrides(self) -> dict:
+        return {**super().overrides(), "TrajectoryGenerator.speed_bound_factor": self.factor}
+
+
+def test_the_speed_bound_holds_a_catchs_release_within_v_max():
+    # A catch and a breakaway hold the door while the spring winds up; when they let go, the stored force
+    # launches the arm, whatever the damping ratio (docs/impedance-selection.md, "Second pass").
+    door = dict(hinge="left", door_width=0.36, obstacle_mass=0.0, door_mass=2.9, hinge_friction=0.74,
+                hinge_static_friction=2.3, catch_torque=2.8, catch_width=3.7)
+    peak = {}
+    for factor in (0.0, 1.0):
+        s = opening(WithSpeedBound(factor, **door), 3.0, stiffness_n_per_m=4000.0, damping_ns_per_m=200.0,
+                    law="bounded")
+        peak[factor] = s["max_speed_z_mps"] / StrategyParams().v_max_mps
+    figure(f"catch release, K 4000 B 200: peak speed {peak[0.0]:.3f} v_max without the speed bound, "
+           f"{peak[1.0]:.3f} with it")
+    assert peak[0.0] > 1.10 and peak[1.0] <= 1.10
+
+
+def test_the_bounded_law_holds_a_heavy_panel_at_a_stiff_compliant_stop():
+    # 7.1 kg into 9500 Nm/rad at 28 deg: the arm is decelerated at 3-4 m/s^2 within 8 ms.
+    door = DoorScene(hinge="right", door_width=0.38, obstacle_mass=0.0, door_mass=7.1, blocked_at=28.0,
+                     stop_stiffness=9500.0)
+    f_l = StrategyParams().f_limit_n
+    runs = {law: opening(door, 10.0, stiffness_n_per_m=4000.0, damping_ns_per_m=200.0, law=law)
+            for law in ("paper", "bounded")}
+    figure("heavy panel, stiff compliant stop: " + ", ".join(
+        f"{law} {s['peak_force_z_n']:.2f} / {s['peak_force_z_1ms_n']:.2f} N" for law, s in runs.items()))
+    assert runs["paper"]["peak_force_z_1ms_n"] > 1.10 * f_l
+    b = runs["bounded"]
+    assert b["stop_reason"] in ("force", "stall") and b["max_door_angle_deg"] < 29.0
+    assert b["peak_force_z_n"] <= 1.05 * f_l and b["peak_force_z_1ms_n"] <= 1.10 * f_l
+
+
 def parsed(*argv: str):
     a = door_parser("open_door.py", "").parse_args(list(argv))
     return run_options("open_door.py", a, list(argv))

@@ -119,7 +119,7 @@ def predict(stiffness: float, damping: float, speed: float, door_force: float, s
         f = (door_force + (spring_force - door_force) * (1 - phi) + mass * v * w * w * t * math.exp(-w * t)
              + stiffness * (d_advance - dx) - relief)
         if law == "bounded":
-            if f > f_limit:  # given up at once here (the generator: half the excess a cycle, 2 ms ahead)
+            if f > f_limit:  # given up at once here (the generator: the excess 2 ms ahead, each cycle)
                 relief += f - f_limit
                 f = f_limit
             v_d = 0.0 if stopped else v_max * beta(f)
