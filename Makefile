@@ -93,7 +93,7 @@ demo: build
 # out/study only; `make study-docs` then copies its heatmap and recommendation to docs/.
 STUDY_LAWS ?= paper,bounded
 STUDY_ARGS ?= --scenarios models/doors/study.toml --stiffness 1000,2000,4000 --damping 80,200,400 \
-              --law $(STUDY_LAWS) --sample 24 --seed 1 --validate 48 --validate-seed 2 --adaptive --prune
+              --law $(STUDY_LAWS) --sample 24 --seed 1 --validate 48 --validate-seed 2 --adaptive --prune --margin 0.04
 study: build
 	$(VPY) scripts/select_impedance.py $(STUDY_ARGS) --out out/study
 	@echo "study: see out/study/report.md, out/study/recommendation.json and out/study/heatmaps.png" \
