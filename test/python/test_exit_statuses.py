@@ -14,6 +14,7 @@ from conftest import ROOT
 from safedoor.cli import exit_status
 from safedoor.cli.door_options import run_one_phase
 from safedoor.door.door_task import LOG_COLUMNS, RunOptions, RunResult
+from safedoor.door.summary import RunSummary
 
 OPEN_DOOR = ROOT / "scripts" / "open_door.py"
 
@@ -46,11 +47,9 @@ def test_a_blocked_door_stops_safely_short():
 def test_a_run_that_ends_in_error_exits_1(capsys):
     """The status a run's error gives, through the scripts' own path (a run that reports an error)."""
     def failing_run(opts, progress, on_row):
-        return RunResult({"direction": "open", "stop_reason": "error", "stop_detail": "the KRC left command mode",
-                          "door_angle_deg": 0.0, "max_door_angle_deg": 0.0, "peak_force_z_n": 0.0,
-                          "peak_force_z_1ms_n": None, "max_speed_z_mps": 0.0, "peak_speed_z_1ms_mps": None,
-                          "mean_speed_z_mps": 0.0, "duration_s": 0.2, "wall_s": 0.1, "events": {}},
-                         np.zeros((0, len(LOG_COLUMNS))), {})
+        summary = RunSummary.failed("open", "the KRC left command mode", opts.scene.keys(), False,
+                                    opts.params.v_max_mps, opts.params.f_limit_n)
+        return RunResult(summary.as_dict(), np.zeros((0, len(LOG_COLUMNS))), {})
 
     class Args:
         out, params = None, None

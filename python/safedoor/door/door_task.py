@@ -13,20 +13,23 @@ from typing import Callable, Iterable
 import numpy as np
 
 from safedoor import interrupts
-from safedoor.door.contract import held_force_z, run_contract, run_limits
+from safedoor.door.contract import held_force_z
 from safedoor.door.held import held_by
 from safedoor.task.link import DIAGNOSTICS_LEVELS, Link, RunError, SceneRecording, ToolState, open_link
 from safedoor.door.scene import DoorScene
 from safedoor.params import check, param
 from safedoor.door.strategy import CLOSE, OPEN, DoorOpeningStrategy, StrategyParams, door_normal
 from safedoor.task.command import Command
-from safedoor.task.task import PeriodSample, RunRecorder, StallDetector, Stop, run_task
+from safedoor.door.summary import EVENTS, DiagnosticsSummary, FriSummary, RunSummary
+from safedoor.task.task import PeriodSample, PhaseResult, RunRecorder, StallDetector, Stop, run_task
 from safedoor.door.tool import tool_frame
 
 CLOSED_WITHIN_DEG = 1.0  # a closing that ends with the door this near the frame ends "closed"
 
 DRAWER_OPEN_WITHIN_M = 0.02  # an opening of a drawer that ends this near its full travel ends "open"
 DRAWER_CLOSED_WITHIN_M = 0.005  # a closing of a drawer that ends this near shut ends "closed"
+
+_DIRECTION_NAMES = {OPEN: "open", CLOSE: "close"}  # summary.json's "direction"
 
 LOG_COLUMNS = ["t_s", "door_angle_deg", "force_x_n", "force_y_n", "force_z_n", "speed_x_mps", "speed_y_mps",
                "speed_z_mps", "cmd_speed_z_mps", "predicate", "drawer_travel_m", "person_force_n"]
@@ -197,66 +200,98 @@ def run_door_phase(link: Link, opts: RunOptions, direction: int = OPEN, progress
     recorder = RunRecorder(LOG_COLUMNS, task.log_row, on_row)
     link.reset_person_peak()
     last: dict = {}  # the phase's last period
-    observers = [recorder, *observers, lambda s: last.update(sample=s)]
-    if progress:
-        observers.append(lambda s: s.k % 50 == 0 and progress(
-            f"t {s.t:6.2f} s  door {_shown_angle(s)} deg  F_z {float(s.tool.wrench[2]):6.2f} N  "
-            f"v_z {task.speed:.4f} m/s"))
-    phase = run_task(link, task, p.period_s, opts.max_time_s, observers)
-    stop = phase.stop
+    watchers = [recorder, *observers, lambda s: last.update(sample=s), *_progress_lines(task, progress)]
+    phase = run_task(link, task, p.period_s, opts.max_time_s, watchers)
+    log = recorder.log()
+    stop = _door_stop(link, opts, direction, task, phase.stop, last.get("sample"), log)
+    summary = _phase_summary(link, opts, direction, stop, task, phase, log, fri0, wall0)
+    return RunResult(summary.as_dict(), log, task.events, clock_zero_s=link.clock_origin_s + phase.t_start)
+
+
+def _progress_lines(task: DoorOpeningTask, progress: Callable[[str], None] | None) -> list:
+    """An observer that gives progress a line every 50 periods (none without progress)."""
+    if not progress:
+        return []
+    return [lambda s: s.k % 50 == 0 and progress(
+        f"t {s.t:6.2f} s  door {_shown_angle(s)} deg  F_z {float(s.tool.wrench[2]):6.2f} N  "
+        f"v_z {task.speed:.4f} m/s")]
+
+
+def _door_stop(link: Link, opts: RunOptions, direction: int, task: DoorOpeningTask, stop: Stop,
+               last: PeriodSample | None, log: np.ndarray) -> Stop:
+    """Why the phase ended, in the door's words: the task's own ending when the time ran out while holding
+    after it; "closed" for a closing on the frame; "open" for a drawer at the end of its travel; and what
+    held the door when it stopped on force or stall."""
     if stop.reason == "timeout":  # the stop came, but the time ran out while holding after it
         stop = task.ending or Stop("timeout", f"--max-time {opts.max_time_s} s reached")
-    if direction == CLOSE and stop.reason in ("force", "stall") and last and opts.scene.kind == "drawer":
-        out = link.drawer_travel_m()
-        if abs(out) <= DRAWER_CLOSED_WITHIN_M:
-            stop = Stop("closed", f"drawer {1e3 * out:.1f} mm out, on the frame: {stop.detail}", stop.t_s)
-    elif direction == CLOSE and stop.reason in ("force", "stall") and last:
-        angle = closed_angle_deg(link, last["sample"].tool)
-        if abs(angle) <= CLOSED_WITHIN_DEG:
-            stop = Stop("closed", f"door at {angle:.2f} deg, on the frame: {stop.detail}", stop.t_s)
+    if direction == CLOSE and last is not None:
+        stop = _closed_on_frame(link, opts.scene, stop, last.tool)
     if direction == OPEN and opts.scene.kind == "drawer":
         stop = drawer_open(stop, link.drawer_travel_m(), opts.scene)
-    diag, fri = link.diagnostics(), link.fri_status()
-    log = recorder.log()
+    return _held(link, opts, direction, stop, log)
+
+
+def _closed_on_frame(link: Link, scene: DoorScene, stop: Stop, tool: ToolState) -> Stop:
+    """A closing that stopped on force or stall on the frame (the door within CLOSED_WITHIN_DEG, a drawer
+    within DRAWER_CLOSED_WITHIN_M of shut) ends "closed"."""
+    if stop.reason not in ("force", "stall"):
+        return stop
+    if scene.kind == "drawer":
+        out = link.drawer_travel_m()
+        if abs(out) <= DRAWER_CLOSED_WITHIN_M:
+            return Stop("closed", f"drawer {1e3 * out:.1f} mm out, on the frame: {stop.detail}", stop.t_s)
+        return stop
+    angle = closed_angle_deg(link, tool)
+    if abs(angle) <= CLOSED_WITHIN_DEG:
+        return Stop("closed", f"door at {angle:.2f} deg, on the frame: {stop.detail}", stop.t_s)
+    return stop
+
+
+def _held(link: Link, opts: RunOptions, direction: int, stop: Stop, log: np.ndarray) -> Stop:
+    """A stop on force or stall says what held the door: a person pressing on it first, else on an opening
+    door what safedoor.door.held.held_by finds (a stop, a catch, ...)."""
+    if stop.reason not in ("force", "stall"):
+        return stop
     on_person = link.person_force_n()[0] if opts.scene.person != "none" else 0.0
-    if stop.reason in ("force", "stall") and on_person > 0:  # a person holds the door: say so first
-        stop = Stop(stop.reason, f"{stop.detail}; held by the {opts.scene.person} ({on_person:.1f} N on it)", stop.t_s)
-    elif direction == OPEN and stop.reason in ("force", "stall") and opts.scene.kind != "drawer":
+    if on_person > 0:
+        return Stop(stop.reason, f"{stop.detail}; held by the {opts.scene.person} ({on_person:.1f} N on it)", stop.t_s)
+    if direction == OPEN and opts.scene.kind != "drawer":
         reached = float(np.nanmax(log[:, 1])) if len(log) and np.isfinite(log[:, 1]).any() else None
-        holder = held_by(opts.scene, p.f_limit_n, reached)
+        holder = held_by(opts.scene, opts.params.f_limit_n, reached)
         if holder:
-            stop = Stop(stop.reason, f"{stop.detail}; held by {holder}", stop.t_s)
+            return Stop(stop.reason, f"{stop.detail}; held by {holder}", stop.t_s)
+    return stop
+
+
+def _phase_summary(link: Link, opts: RunOptions, direction: int, stop: Stop, task: DoorOpeningTask,
+                   phase: PhaseResult, log: np.ndarray, fri0: dict, wall0: float) -> RunSummary:
+    """The phase's RunSummary: its stop, the angles and the task-rate figures of its log, the 1 ms peaks of
+    Diagnostics, the FRI counters since fri0 and the drawer's and person's figures."""
+    diag, fri = link.diagnostics(), link.fri_status()
     final_angle = link.door_angle_deg()
     angles = log[:, 1] if len(log) else np.array([final_angle])
+    seen = np.isfinite(angles).any()
     speeds, moving = task.speeds, task.moving_speeds
-    summary = {
-        "direction": "open" if direction == OPEN else "close",
-        "stop_reason": stop.reason,
-        "stop_detail": stop.detail,
-        "door_angle_deg": final_angle,
-        "max_door_angle_deg": float(np.nanmax(angles)) if np.isfinite(angles).any() else final_angle,
-        "min_door_angle_deg": float(np.nanmin(angles)) if np.isfinite(angles).any() else final_angle,
-        "peak_force_z_n": task.peak_force_z_n if task.peak_force_z_n > -math.inf else 0.0,
-        "peak_force_z_1ms_n": resisting_force_1ms(diag, direction),
-        "peak_force_1ms_n": _finite(diag.get("peak_force_n")),  # |F| at 1 ms
-        "max_speed_z_mps": float(np.max(np.abs(speeds))) if speeds else 0.0,
-        "mean_speed_z_mps": float(np.mean(moving)) if moving else 0.0,
-        "peak_speed_z_1ms_mps": _finite(diag.get("peak_speed_z_mps")),
-        "duration_s": link.now() - phase.t_start,
-        "wall_s": time.monotonic() - wall0,
-        "held_force_z_n": held_force_z(log, LOG_COLUMNS, task.events["c"]),
-        "events": task.events,
-        "door": opts.scene.keys(),
-        "diagnostics": {"worst_level": DIAGNOSTICS_LEVELS[phase.worst_diagnostics[0]],
-                        "worst_message": phase.worst_diagnostics[1]},
-        "fri": {"min_quality": link.quality_name(phase.min_fri_quality),
-                "missed_packets": _count_since(fri, fri0, "missed"),
-                "rejected_packets": _count_since(fri, fri0, "rejected")},
-    }
-    summary.update(variant_summary(link, opts.scene, log))
-    summary["limits"] = run_limits(summary, p.v_max_mps, p.f_limit_n)
-    summary["contract"] = run_contract(summary, p.v_max_mps, p.f_limit_n)
-    return RunResult(summary, log, task.events, clock_zero_s=link.clock_origin_s + phase.t_start)
+    travel, max_travel = _drawer_travel(link, opts.scene, log)
+    return RunSummary(
+        direction=_DIRECTION_NAMES[direction], stop_reason=stop.reason, stop_detail=stop.detail,
+        door_angle_deg=final_angle,
+        max_door_angle_deg=float(np.nanmax(angles)) if seen else final_angle,
+        min_door_angle_deg=float(np.nanmin(angles)) if seen else final_angle,
+        peak_force_z_n=task.peak_force_z_n if task.peak_force_z_n > -math.inf else 0.0,
+        peak_force_z_1ms_n=resisting_force_1ms(diag, direction),
+        peak_force_1ms_n=_finite(diag.get("peak_force_n")),  # |F| at 1 ms
+        max_speed_z_mps=float(np.max(np.abs(speeds))) if speeds else 0.0,
+        mean_speed_z_mps=float(np.mean(moving)) if moving else 0.0,
+        peak_speed_z_1ms_mps=_finite(diag.get("peak_speed_z_mps")),
+        duration_s=link.now() - phase.t_start, wall_s=time.monotonic() - wall0,
+        held_force_z_n=held_force_z(log, LOG_COLUMNS, task.events["c"]), events=task.events,
+        door=opts.scene.keys(),
+        diagnostics=DiagnosticsSummary(DIAGNOSTICS_LEVELS[phase.worst_diagnostics[0]], phase.worst_diagnostics[1]),
+        fri=FriSummary(link.quality_name(phase.min_fri_quality), _count_since(fri, fri0, "missed"),
+                       _count_since(fri, fri0, "rejected")),
+        drawer_travel_m=travel, max_drawer_travel_m=max_travel, person=_person(link, opts.scene, log),
+        v_max_mps=opts.params.v_max_mps, f_limit_n=opts.params.f_limit_n)
 
 
 def drawer_open(stop: Stop, travel_m: float, scene: DoorScene) -> Stop:
@@ -272,23 +307,23 @@ def drawer_open(stop: Stop, travel_m: float, scene: DoorScene) -> Stop:
                 stop.t_s)
 
 
-def variant_summary(link: Link, scene: DoorScene, log: np.ndarray) -> dict:
-    """The summary's drawer and person fields: drawer_travel_m and max_drawer_travel_m (a drawer), person
-    (safedoor.door.person.person_block; None without a person)."""
+def _drawer_travel(link: Link, scene: DoorScene, log: np.ndarray) -> tuple[float | None, float | None]:
+    """A drawer's travel at the end and its largest in the log (None, None: not a drawer)."""
+    if scene.kind != "drawer":
+        return None, None
+    travel = log[:, LOG_COLUMNS.index("drawer_travel_m")] if len(log) else np.array([link.drawer_travel_m()])
+    return link.drawer_travel_m(), float(np.nanmax(travel)) if np.isfinite(travel).any() else float("nan")
+
+
+def _person(link: Link, scene: DoorScene, log: np.ndarray) -> dict | None:
+    """The summary's person block (safedoor.door.person.person_block; None without a person)."""
     from safedoor.door.person import person_block
 
-    out: dict = {}
-    if scene.kind == "drawer":
-        travel = log[:, LOG_COLUMNS.index("drawer_travel_m")] if len(log) else np.array([link.drawer_travel_m()])
-        out["drawer_travel_m"] = link.drawer_travel_m()
-        out["max_drawer_travel_m"] = float(np.nanmax(travel)) if np.isfinite(travel).any() else float("nan")
-    person = None
-    if scene.person != "none":
-        t = log[:, 0] if len(log) else np.zeros(0)
-        force = log[:, LOG_COLUMNS.index("person_force_n")] if len(log) else np.zeros(0)
-        person = person_block(scene.person, link.person_force_n()[1], t, force)
-    out["person"] = person
-    return out
+    if scene.person == "none":
+        return None
+    t = log[:, 0] if len(log) else np.zeros(0)
+    force = log[:, LOG_COLUMNS.index("person_force_n")] if len(log) else np.zeros(0)
+    return person_block(scene.person, link.person_force_n()[1], t, force)
 
 
 def run_door(opts: RunOptions, direction: int = OPEN, progress: Callable[[str], None] | None = None,
@@ -318,21 +353,14 @@ def _run_door(opts: RunOptions, direction: int, progress, on_row, link: Link | N
         link.wait_for_command_mode()
         result = run_door_phase(link, opts, direction, progress, on_row, observers)
     except RunError as e:
-        log = np.zeros((0, len(LOG_COLUMNS)))
-        result = RunResult({"direction": "open" if direction == OPEN else "close", "stop_reason": "error",
-                            "stop_detail": str(e), "peak_force_z_n": 0.0, "peak_force_z_1ms_n": None,
-                            "max_speed_z_mps": 0.0, "mean_speed_z_mps": 0.0, "duration_s": 0.0,
-                            "held_force_z_n": None, "events": {"a": None, "b": None, "c": None},
-                            "door": opts.scene.keys(),
-                            "diagnostics": {"worst_level": None, "worst_message": None},
-                            "fri": {"min_quality": "?", "missed_packets": None, "rejected_packets": None}},
-                           log, {"a": None, "b": None, "c": None})
-        result.summary["contract"] = run_contract(result.summary, opts.params.v_max_mps, opts.params.f_limit_n)
+        summary = RunSummary.failed(_DIRECTION_NAMES[direction], str(e), opts.scene.keys(), opts.scene.kind == "drawer",
+                                    opts.params.v_max_mps, opts.params.f_limit_n)
+        result = RunResult(summary.as_dict(), np.zeros((0, len(LOG_COLUMNS))), dict.fromkeys(EVENTS))
     finally:
         link.close()
     s = result.summary
     s["door_angle_deg"] = link.final_door_angle_deg()
-    if not np.isfinite(s.get("max_door_angle_deg", np.nan)):
+    if not np.isfinite(s["max_door_angle_deg"]):
         s["max_door_angle_deg"] = s["min_door_angle_deg"] = s["door_angle_deg"]
     s["wall_s"] = time.monotonic() - wall0
     return result
