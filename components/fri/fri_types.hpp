@@ -31,6 +31,8 @@ inline constexpr std::uint16_t kCommandDatagramId = 0x1005;
 inline constexpr std::uint16_t kDefaultPort = 49938;  // remote side; a second arm 49948 or 49939
 inline constexpr int kNumJoints = 7;
 inline constexpr int kNumKrlValues = 16;
+// The FRI cycle a KRC runs by default (its desiredMsrSampleTime): the controller's sample time T.
+inline constexpr double kSampleTimeS = 0.001;
 
 // cmdFlags bits: which fields of a FriCommand the KRC is to use. Change them in monitor mode only.
 inline constexpr std::uint32_t kFlagJntPos = 0x0001;

@@ -110,7 +110,7 @@ class LWRSim : public Component {
   int local_port_ = 0;
   std::string remote_host_ = "127.0.0.1";
   int remote_port_ = fri::kDefaultPort;
-  double fri_period_s_ = 0.001;
+  double fri_period_s_ = fri::kSampleTimeS;
   double timestep_s_ = 0.0005;
   std::string control_mode_ = "joint_impedance";
   JointVector hold_stiffness_;

@@ -70,5 +70,6 @@ void bind_deployment(py::module_& m);       // deployment.cpp: Deployment
 void bind_component(py::module_& m);        // component.cpp: Component
 void bind_kinematics(py::module_& m);       // kinematics.cpp: fixed_frame
 void bind_port(py::module_& m);             // port.cpp: Port
+void bind_constants(py::module_& m);        // constants.cpp: enum values and labels, constants
 
 }  // namespace safedoor::binding

@@ -14,6 +14,7 @@ PYBIND11_MODULE(_core, m) {
   safedoor::register_all_components();
   using namespace safedoor::binding;
   bind_errors(m);
+  bind_constants(m);
   bind_component_types(m);
   bind_port(m);        // before the classes whose methods return one, so that their signatures name it
   bind_component(m);

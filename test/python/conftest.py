@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from safedoor import _core
 from safedoor.door.door_task import DoorOpeningTask
 from safedoor.door.scene import DoorScene
 from safedoor.door.strategy import StrategyParams
@@ -17,7 +18,7 @@ OPEN_DOOR = ROOT / "scripts" / "open_door.py"
 
 F_LIMIT = StrategyParams().f_limit_n
 NO_BOX = DoorScene(obstacle_mass=0.0)
-COMMAND = 2  # FRI state
+COMMAND = _core.FRI_COMMAND_STATE  # FRI state COMMAND
 
 
 @pytest.fixture

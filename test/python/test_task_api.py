@@ -7,14 +7,14 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from safedoor.task.link import LockstepLink, open_link
+from safedoor.task.link import COMMANDABLE_QUALITY, LockstepLink, open_link
 from safedoor.door.scene import DoorScene
 from safedoor.door.strategy import StrategyParams
 from safedoor.task.command import Command
 from safedoor.door.door_task import RunOptions, run_door_opening
 from safedoor.task.task import RunRecorder, Sampler, StallDetector, Stop, run_task
 from safedoor.door.tool import tool_frame
-from safedoor.errors import FileFormatError
+from safedoor.errors import FileFormatError, RunError
 
 P = StrategyParams()
 TOOL = tool_frame()
@@ -54,7 +54,7 @@ def test_phases_on_one_link_continue_one_simulation(link):
     assert steps[50] == 0.0
     assert abs(angle_after_hold) < 0.5
     assert link.door_angle_deg() > angle_after_hold + 5.0  # the second phase moved the door on
-    assert hold.min_fri_quality >= 2 and pull.min_fri_quality >= 2
+    assert hold.min_fri_quality >= COMMANDABLE_QUALITY and pull.min_fri_quality >= COMMANDABLE_QUALITY
 
 
 def test_a_recorder_samples_at_its_own_interval(link):
@@ -106,6 +106,23 @@ def test_the_stall_detector_needs_the_speed_low_for_its_whole_hold_time(speeds, 
 def test_faults_are_for_lockstep_links_only():
     with pytest.raises(ValueError, match="lockstep runs only"):
         open_link(realtime=True, faults={"drop_rate": 0.1})
+
+
+def test_a_port_renamed_in_a_component_fails_when_the_link_opens(monkeypatch):
+    """The link names the ports it uses once (safedoor.task.link.PortName) and checks them against the
+    deployment at open: a port its component no longer declares is one line naming the file, component and port."""
+    from safedoor.task import link as link_module
+
+    renamed = link_module.PortName("CartesianImpedance", "toolPosition")
+    monkeypatch.setattr(link_module, "CONTROLLER_PORTS", (renamed, *link_module.CONTROLLER_PORTS[1:]))
+    with pytest.raises(RunError) as e:
+        LockstepLink()
+    message = str(e.value)
+    assert "\n" not in message and "door_sim.xml: CartesianImpedance has no port toolPosition" in message
+    assert "toolPose" in message  # the ports it has
+    monkeypatch.setattr(link_module, "CONTROLLER_PORTS", (link_module.PortName("Cartesian", "toolPose"),))
+    with pytest.raises(RunError, match="door_sim.xml: no component Cartesian, whose port toolPose"):
+        LockstepLink()
 
 
 def test_the_example_task_pulls_the_door_to_the_angle_asked():

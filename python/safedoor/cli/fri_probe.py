@@ -25,13 +25,14 @@ import sys
 import time
 from dataclasses import dataclass, field
 
+from safedoor import _core
 from safedoor.cli.common import OneLineParser, described, fail, one_line_interrupts
 
 PROG = "safedoor-fri-probe"
 MSR_SIZE, MSR_ID = 916, 0x2006
 CMD_SIZE, CMD_ID = 376, 0x1005
 STATES = {0: "OFF", 1: "MON", 2: "CMD"}
-QUALITIES = {0: "UNACCEPTABLE", 1: "BAD", 2: "OK", 3: "PERFECT"}
+QUALITIES = dict(enumerate(_core.FRI_QUALITY_NAMES))  # 0 UNACCEPTABLE .. 3 PERFECT (fri_types.hpp)
 CONTROLS = {0: "OTHER", 1: "POSITION", 2: "CART_IMP", 3: "JNT_IMP"}
 # cmdFlags of each control strategy's mirror (friComm.h FRI_CMD_*).
 FLAGS = {1: 0x0001, 2: 0x0100 | 0x0400 | 0x1000 | 0x2000, 3: 0x0001 | 0x0004 | 0x0010 | 0x0020}
@@ -157,7 +158,7 @@ def verdict(last: Second | None, probe: Probe) -> str:
     if last is None or last.last is None:
         return "no measurement in the last second"
     m = last.last
-    if m.quality not in (2, 3):
+    if not _core.FRI_QUALITY_OK <= m.quality < len(QUALITIES):  # OK or PERFECT
         return f"KRC quality {QUALITIES.get(m.quality, m.quality)} (OK or PERFECT needed)"
     if m.answer_rate < 0.9:
         return f"KRC answer rate {m.answer_rate:.3f} (0.9 needed)"

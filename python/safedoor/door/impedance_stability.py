@@ -17,7 +17,9 @@ import math
 
 import numpy as np
 
-SAMPLE_TIME_S = 0.001      # the FRI cycle Δι of the controller (deployment/lwr_controller.xml)
+from safedoor import _core
+
+SAMPLE_TIME_S = _core.SAMPLE_TIME_S  # the FRI cycle Δι of the controller (fri_types.hpp kSampleTimeS)
 # The tool axis's effective mass on the door: the arm moving with the door plus the door, from MuJoCo's model of
 # the scene (safedoor/door/tool_axis_mass.py, scripts/tool_axis_mass.py). 13-14 kg at the motion start of the 0.3 and
 # 0.4 m doors (the ringing identifies 12.9-13.3 kg), 20 kg at the 0.5 m door's; it falls as the door opens, to

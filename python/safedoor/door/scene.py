@@ -20,7 +20,7 @@ KINDS, GRIPS, PERSONS = (tuple(KEY[k]["choices"]) for k in ("kind", "grip", "per
 
 # The closed door's outward normal in the base frame (door_scene.cpp's layout, either hinge): the tool's z axis
 # when the door rests on the frame.
-CLOSED_NORMAL = (-1.0, 0.0, 0.0)
+CLOSED_NORMAL: tuple[float, float, float] = tuple(_core.DOOR_CLOSED_NORMAL)
 
 
 def key_doc(key: dict) -> str:

@@ -139,7 +139,7 @@ def ringing(stiffness: float, damping: float, hinge: str = "right", door_width_m
     along z; the controller's measured z velocity (11), every 1 ms, is fitted by fit_ringing from its first
     peak on (before it, the joints' and the hinge's dry friction hold the arm for some 20 ms while the spring
     winds up) over `periods` expected periods (from a 13 kg guess)."""
-    from safedoor.task.link import LockstepLink
+    from safedoor.task.link import DOOR_ANGLE, LockstepLink
     from safedoor.door.scene import DoorScene
     from safedoor.task.command import Command
     from safedoor.door.tool import tool_frame
@@ -156,7 +156,7 @@ def ringing(stiffness: float, damping: float, hinge: str = "right", door_width_m
         while link.now() < t_end:
             link.send(hold)
             link.advance(dt)
-        q_port, angle_port = link._port("LWRSim", "truthJntPos"), link._port("LWRSim", "truthDoorAngle")
+        q_port, angle_port = link._port("LWRSim", "truthJntPos"), link._port(*DOOR_ANGLE)
         q0, a0 = np.array(q_port.read()), float(angle_port.read())
         v, qs, angles = [], [], []
         for _ in range(int(round(window / dt))):

@@ -21,17 +21,54 @@ import time
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Protocol
+from typing import Iterable, NamedTuple, Protocol
 
 import numpy as np
 
+from safedoor import _core
 from safedoor.errors import RunError
 from safedoor.paths import DEPLOYMENT
 from safedoor.runtime import Deployment
 from safedoor.task.command import Command
 
-COMMAND_MODE = 2  # FRI state MONITOR = 1, COMMAND = 2
-DIAGNOSTICS_LEVELS = ("OK", "WARN", "ERROR")  # Diagnostics' level port: 0, 1, 2
+# The C++ enums' values and labels (fri_types.hpp, diagnostics_record.hpp), value 0 first.
+COMMAND_MODE = _core.FRI_COMMAND_STATE        # FRI state COMMAND
+COMMANDABLE_QUALITY = _core.FRI_QUALITY_OK    # the lowest FRI quality at which the KRC may be commanded
+BEST_QUALITY = len(_core.FRI_QUALITY_NAMES) - 1  # PERFECT
+DIAGNOSTICS_LEVELS = _core.DIAGNOSTICS_LEVEL_NAMES  # Diagnostics' level port: OK, WARN, ERROR
+DIAGNOSTICS_ERROR = _core.DIAGNOSTICS_ERROR   # the level that ends a run
+
+
+class PortName(NamedTuple):
+    """A port a link reads or writes: the component's name in the deployment, the port's in its C++ declaration."""
+
+    component: str
+    port: str
+
+
+TOOL_POSE = PortName("CartesianImpedance", "toolPose")
+TOOL_WRENCH = PortName("CartesianImpedance", "toolWrench")
+TOOL_TWIST = PortName("CartesianImpedance", "toolTwist")
+TASK_COMMAND = PortName("TrajectoryGenerator", "command")
+FRI_STATUS = PortName("FRI", "friStatus")
+DIAGNOSTICS_RECORD = PortName("Diagnostics", "record")
+CONTROLLER_PORTS = (TOOL_POSE, TOOL_WRENCH, TOOL_TWIST, TASK_COMMAND, FRI_STATUS, DIAGNOSTICS_RECORD)
+DOOR_ANGLE = PortName("LWRSim", "truthDoorAngle")
+DRAWER_TRAVEL = PortName("LWRSim", "truthDrawerTravel")
+SIM_STATUS = PortName("LWRSim", "simStatus")
+EMULATOR_PORTS = (DOOR_ANGLE, DRAWER_TRAVEL, SIM_STATUS)  # lockstep: the emulator is in this process
+
+
+def check_ports(deployment: Deployment, ports: Iterable[PortName]) -> None:
+    """Every port in the deployment, under the name its component declares; else a RunError in one line naming
+    the file, the component and the port: a port renamed in C++ fails when the link opens, not at its first read."""
+    for name in ports:
+        if name.component not in deployment:
+            raise RunError(f"{deployment.path}: no component {name.component}, whose port {name.port} a link uses")
+        have = deployment[name.component].ports
+        if name.port not in have:
+            raise RunError(f"{deployment.path}: {name.component} has no port {name.port}, which a link uses "
+                           f"(its ports: {', '.join(have)})")
 
 
 class Scene(Protocol):
@@ -128,24 +165,24 @@ class Link(ABC):
             return handle
 
     def tool_state(self) -> ToolState:
-        pose = self._port("CartesianImpedance", "toolPose").read()
-        wrench = self._port("CartesianImpedance", "toolWrench").read()
-        twist = self._port("CartesianImpedance", "toolTwist").read()
+        pose = self._port(*TOOL_POSE).read()
+        wrench = self._port(*TOOL_WRENCH).read()
+        twist = self._port(*TOOL_TWIST).read()
         if pose is None or wrench is None or twist is None:
             raise RunError("the controller published no tool pose, wrench or twist")
         return ToolState(pose, wrench, twist)
 
     def send(self, command: Command) -> None:
         """One command to the trajectory generator (its watchdog stops the motion if they cease)."""
-        self._port("TrajectoryGenerator", "command").write(command)  # a CartesianCommand by field name
+        self._port(*TASK_COMMAND).write(command)  # a CartesianCommand by field name
 
     def fri_status(self) -> dict:
         """FRIComponent's friStatus, a Record by field name ({} before the first measurement)."""
-        return self._port("FRI", "friStatus").read() or {}
+        return self._port(*FRI_STATUS).read() or {}
 
     def diagnostics(self) -> dict:
         """Diagnostics' record by field name ({} before its first cycle)."""
-        return self._port("Diagnostics", "record").read() or {}
+        return self._port(*DIAGNOSTICS_RECORD).read() or {}
 
     def reset_diagnostics_peaks(self) -> None:
         """Diagnostics' peak trackers (1 ms force and speed, lowest FRI quality) start again: from here its
@@ -154,18 +191,18 @@ class Link(ABC):
 
     def quality_name(self, quality: int) -> str:
         """The name of an FRI quality value (0 UNACCEPTABLE ... 3 PERFECT), from the C++ enum's labels."""
-        labels = self._port("FRI", "friStatus").fields["quality"]["labels"]
+        labels = self._port(*FRI_STATUS).fields["quality"]["labels"]
         return labels[quality] if 0 <= quality < len(labels) else str(quality)
 
     def fri_quality(self) -> int | None:
         """friStatus' quality alone (0 UNACCEPTABLE .. 3 PERFECT; None before the first measurement): read
         every task period)."""
-        return self._port("FRI", "friStatus").read_field("quality")
+        return self._port(*FRI_STATUS).read_field("quality")
 
     def diagnostics_finding(self) -> tuple[int, str]:
         """Diagnostics' level this cycle (0 OK, 1 WARN, 2 ERROR; 0 before its first cycle) and its message
         ("OK" at level 0)."""
-        level = self._port("Diagnostics", "record").read_field("level")
+        level = self._port(*DIAGNOSTICS_RECORD).read_field("level")
         if level is None or level < 1:
             return 0, "OK"
         return int(level), self.deployment["Diagnostics"].call("message")
@@ -173,7 +210,7 @@ class Link(ABC):
     def fault(self) -> str | None:
         """Diagnostics' message when it reports an error (level 2), else None."""
         level, message = self.diagnostics_finding()
-        return message if level >= 2 else None
+        return message if level >= DIAGNOSTICS_ERROR else None
 
     def wait_for_command_mode(self, timeout_s: float = 3.0, poll_s: float = 0.01) -> None:
         """Ask the KRC for command mode once the link quality is OK, again if a handshake is refused;
@@ -185,7 +222,7 @@ class Link(ABC):
             st = self.fri_status()
             if st and st["state"] == COMMAND_MODE:
                 return
-            if st and st["quality"] >= 2 and not requested:
+            if st and st["quality"] >= COMMANDABLE_QUALITY and not requested:
                 requested = bool(fri.call("request_command_mode"))
             elif requested and fri.call("handshake_outcome") == "refused":
                 requested = False
@@ -236,6 +273,7 @@ class LockstepLink(Link):
             o.update({f"{c}.link": link for c in ("FRI", "LWRSim") + (("FaultProxy",) if faulty else ())})
         file = DEPLOYMENT / ("door_sim_faults.xml" if faulty else "door_sim.xml")
         d = Deployment.load(record.deployment(file) if record else file, overrides=o)
+        check_ports(d, CONTROLLER_PORTS + EMULATOR_PORTS)
         self.deployment = d
         d["FRI"].configure()
         krc_sends_to = int(d["FRI"].call("bound_port"))
@@ -257,20 +295,20 @@ class LockstepLink(Link):
         self.deployment.close()
 
     def door_angle_deg(self) -> float:
-        return math.degrees(self._port("LWRSim", "truthDoorAngle").read() or 0.0)
+        return math.degrees(self._port(*DOOR_ANGLE).read() or 0.0)
 
     def final_door_angle_deg(self) -> float:
         return self._final_angle_deg
 
     def person_force_n(self) -> tuple[float, float]:
-        st = self._port("LWRSim", "simStatus").read()
+        st = self._port(*SIM_STATUS).read()
         return (float(st["person_force_n"]), float(st["person_peak_force_n"])) if st else (0.0, 0.0)
 
     def reset_person_peak(self) -> None:
         self.deployment["LWRSim"].call("reset_person_peak")
 
     def drawer_travel_m(self) -> float:
-        v = self._port("LWRSim", "truthDrawerTravel").read()
+        v = self._port(*DRAWER_TRAVEL).read()
         return float("nan") if v is None else float(v)
 
 
@@ -290,6 +328,7 @@ class RealTimeLink(Link):
             cmd += ["--set", s]
         self.deployment = Deployment.load(DEPLOYMENT / "lwr_controller.xml", overrides={"FRI.local_port": port},
                                           lockstep=False)
+        check_ports(self.deployment, CONTROLLER_PORTS)  # the emulator's are in its process
         self.deployment.configure()  # binds the FRI port before the emulator sends to it
         ready_r, ready_w = os.pipe()  # safedoor-deploy --ready-fd: a line 'ready' once its components run
         try:
@@ -352,7 +391,7 @@ class RealTimeLink(Link):
 
     def final_door_angle_deg(self) -> float:
         try:
-            v = json.loads(self.final.read_text())["components"]["LWRSim"]["ports"]["truthDoorAngle"]
+            v = json.loads(self.final.read_text())["components"][DOOR_ANGLE.component]["ports"][DOOR_ANGLE.port]
         except (OSError, KeyError, ValueError):
             return float("nan")
         return math.degrees(v) if v is not None else float("nan")

@@ -9,7 +9,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from safedoor import interrupts
-from safedoor.task.link import Link, RunError, ToolState
+from safedoor.task.link import BEST_QUALITY, DIAGNOSTICS_ERROR, Link, RunError, ToolState
 from safedoor.task.command import Command
 
 
@@ -70,7 +70,7 @@ def run_task(link: Link, task: Task, period_s: float, max_time_s: float,
 
 def _run_periods(link: Link, task: Task, period_s: float, max_time_s: float,
                  observers: list[Callable[[PeriodSample], None]], t_start: float) -> PhaseResult:
-    min_quality, k = 3, 0
+    min_quality, k = BEST_QUALITY, 0
     worst = (0, "OK")
     try:
         while True:
@@ -87,7 +87,7 @@ def _run_periods(link: Link, task: Task, period_s: float, max_time_s: float,
             level, message = link.diagnostics_finding()
             if level > worst[0]:
                 worst = (level, message)
-            if level >= 2:
+            if level >= DIAGNOSTICS_ERROR:
                 stop = Stop("error", message, t)
                 break
             if task.stop is not None:
