@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from conftest import OPEN_DOOR, ROOT, figure
-from safedoor.cli.door_options import PAPER, door_parser, recommended_defaults, run_options
+from safedoor.cli.door_options import PAPER, door_parser, parse_door_args, recommended_defaults, run_options
 from safedoor.door.door_task import RunOptions, run_door_opening
 from safedoor.door.scene import DoorScene
 from safedoor.door.strategy import StrategyParams
@@ -43,8 +43,8 @@ def test_the_bounded_law_opens_a_door_with_a_box_below_f_l():
 
 
 def parsed(*argv: str):
-    a = door_parser("open_door.py", "").parse_args(list(argv))
-    return run_options("open_door.py", a, list(argv))
+    a, from_file = parse_door_args("open_door.py", door_parser("open_door.py", ""), list(argv))
+    return run_options("open_door.py", a, list(argv), from_file)
 
 
 def test_paper_selects_exactly_what_the_paper_published():
@@ -62,6 +62,16 @@ def test_the_defaults_are_the_recommendation():
     assert (p.stiffness_n_per_m, p.damping_ns_per_m, p.ramp_s, p.law) == (
         rec["stiffness"], rec["damping"], rec.get("ramp", 0.0), rec.get("law", "paper"))
     assert recommended_defaults()["--stiffness"] == rec["stiffness"]
+
+
+def test_a_params_file_sets_the_defaults_and_an_option_given_wins(tmp_path):
+    f = tmp_path / "rec.json"
+    f.write_text('{"stiffness": 3000, "damping": 300, "ramp": 0.2, "law": "paper"}')
+    p = parsed("--params", str(f)).params
+    assert (p.stiffness_n_per_m, p.damping_ns_per_m, p.ramp_s, p.law) == (3000.0, 300.0, 0.2, "paper")
+    p = parsed("--damping", "250", "--params", str(f), "--law=bounded").params  # given before or after: it wins
+    assert (p.stiffness_n_per_m, p.damping_ns_per_m, p.ramp_s, p.law) == (3000.0, 250.0, 0.2, "bounded")
+    assert parsed("--kind", "drawer").scene.start_angle == 0.0
 
 
 def test_paper_and_params_together_are_refused(tmp_path):

@@ -22,8 +22,7 @@ import sys
 
 from safedoor import video
 from safedoor.cli.common import one_line_interrupts
-from safedoor.cli.door_options import (door_parser, drawer_default_start, prepare_out, run_one_phase, run_options,
-                                      video_options)
+from safedoor.cli.door_options import door_parser, parse_one_phase, run_one_phase
 from safedoor.door.door_task import run_door_closing
 
 PROG = "close_door.py"
@@ -33,11 +32,7 @@ def parse(argv):
     p = door_parser(PROG, __doc__.split("\n\n")[0],
                     defaults={"--start-angle": 90.0, "--obstacle-mass": 0.0, "--obstacle-side": "closing"})
     video.add_options(p, still_of="the closing")
-    a = p.parse_args(argv)
-    drawer_default_start(a, argv)
-    opts = run_options(PROG, a, argv)
-    prepare_out(PROG, a.out)
-    return a, opts, video_options(PROG, a)
+    return parse_one_phase(PROG, p, argv)
 
 
 @one_line_interrupts(PROG)

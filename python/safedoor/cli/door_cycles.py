@@ -30,7 +30,7 @@ from dataclasses import replace
 from safedoor import interrupts, video
 from safedoor.cli import exit_status
 from safedoor.cli.common import fail, one_line_interrupts
-from safedoor.cli.door_options import (LogFile, checked, door_parser, drawer_default_start, in_file_words, interrupted,
+from safedoor.cli.door_options import (LogFile, checked, door_parser, in_file_words, interrupted, parse_door_args,
                                        prepare_out, print_summary, run_options, run_params, scene_recording,
                                        video_options, write_atomically, write_outputs, write_video)
 
@@ -48,8 +48,7 @@ def parse(argv):
                         "for every cycle; valid: a TOML file of [[cycle]] tables with the keys stiffness, damping, "
                         "v_max, f_brake, f_limit, ramp, obstacle_mass)")
     video.add_options(p, still_of="the last opening")
-    a = p.parse_args(argv)
-    drawer_default_start(a, argv)
+    a, from_file = parse_door_args(PROG, p, argv)
     if a.cycles is not None and a.cycles < 1:
         fail(PROG, f"--cycles {a.cycles}: must be at least 1")
     campaign = None
@@ -66,7 +65,7 @@ def parse(argv):
         fail(PROG, f"--campaign {a.campaign}: box masses differ between cycles ({', '.join(f'{m:g}' for m in sorted(masses))} "
                    "kg): the box is put back with its mass in lockstep only (the emulator is in another process)")
     box = max(masses)  # the scene has the box if any cycle needs one; each opening sets its mass
-    base = run_options(PROG, a, argv, obstacle_mass=box)
+    base = run_options(PROG, a, argv, from_file, obstacle_mass=box)
 
     from safedoor.door.cycle_runs import cycle_sets
 

@@ -68,9 +68,8 @@ def _help(part: str, name: str, default) -> str:
     return described(f.metadata["doc"], default, unit, f.metadata.get("valid", ""))
 
 
-def door_parser(prog: str, description: str, skip: tuple[str, ...] = (), defaults: dict | None = None
-                ) -> argparse.ArgumentParser:
-    """A parser with the options of OPTIONS but those in skip, each with its field's default (the strategy's:
+def door_parser(prog: str, description: str, defaults: dict | None = None) -> argparse.ArgumentParser:
+    """A parser with the options of OPTIONS, each with its field's default (the strategy's:
     the recommendation's, recommended_defaults(); or the one in defaults, by option), unit, meaning and valid
     values (a door key's range), and --paper, --realtime, --out; the exit statuses in its epilog."""
     p = OneLineParser(prog=prog, description=description, epilog=exit_status.epilog())
@@ -79,8 +78,6 @@ def door_parser(prog: str, description: str, skip: tuple[str, ...] = (), default
     except ValueError as e:
         fail(prog, str(e))
     for option, part, name in OPTIONS:
-        if option in skip:
-            continue
         f = _field(part, name)
         unit, default = f.metadata["unit"], {**recommended, **(defaults or {})}.get(option, f.default)
         choices = (KEY[name]["choices"] if part == "scene" and name in KEY and KEY[name]["kind"] == "choice"
@@ -106,38 +103,61 @@ def door_parser(prog: str, description: str, skip: tuple[str, ...] = (), default
     return p
 
 
-def given(argv: list[str], option: str) -> bool:
-    """Whether the command line names the option itself (as OPTION or OPTION=VALUE)."""
-    return any(tok == option or tok.startswith(option + "=") for tok in argv)
+def _dest(option: str) -> str:
+    return option[2:].replace("-", "_")
 
 
-def drawer_default_start(a: argparse.Namespace, argv: list[str] | None) -> None:
-    """A drawer's start is --start-travel: a script's own default --start-angle (a door left open) is 0 for it."""
-    if a.kind == "drawer" and not given(sys.argv[1:] if argv is None else argv, "--start-angle"):
-        a.start_angle = 0.0
+def _pre_parser(prog: str) -> argparse.ArgumentParser:
+    """The options that decide other options' defaults: --paper, --params FILE and --kind (a drawer's start)."""
+    pre = OneLineParser(prog=prog, add_help=False)
+    pre.add_argument("--params", type=Path, default=None)
+    pre.add_argument("--paper", action="store_true")
+    pre.add_argument("--kind", default=None)
+    return pre
 
 
-def run_options(prog: str, a: argparse.Namespace, argv: list[str] | None, **scene) -> RunOptions:
-    """RunOptions from the parsed options (argv: the command line, to know which options --params must not
-    override; scene: DoorScene fields the script sets itself), validated (StrategyParams.validate: K and B
-    within the stable range of the 1 ms impedance loop too); a bad value fails in one line naming its option."""
-    argv = sys.argv[1:] if argv is None else argv
-    if getattr(a, "paper", False):
-        if a.params is not None:
-            fail(prog, f"--paper and --params {a.params}: choose one")
-        for option, value in PAPER.items():  # what the paper published, but for the options given
-            if hasattr(a, option[2:].replace("-", "_")) and not given(argv, option):
-                setattr(a, option[2:].replace("-", "_"), value)
-    from_file = {}
-    if a.params is not None:
-        from safedoor.cli.params_file import apply_params
+def parse_door_args(prog: str, parser: argparse.ArgumentParser, argv: list[str] | None
+                    ) -> tuple[argparse.Namespace, dict[str, str]]:
+    """The command line parsed, after setting the parser's defaults from --paper (what the paper published),
+    --params FILE (its values) and --kind drawer (--start-angle 0: a script's door left open is a drawer shut),
+    so that an option given on the command line wins. Also returns where each value of the file came from, by
+    option ("--params FILE:LINE: 'key'", for messages about it); a bad file fails in one line."""
+    first, _ = _pre_parser(prog).parse_known_args(argv)
+    if first.paper and first.params is not None:
+        fail(prog, f"--paper and --params {first.params}: choose one")
+    defaults, from_file = dict(PAPER) if first.paper else {}, {}
+    if first.params is not None:
+        from safedoor.cli.params_file import params_defaults
 
         try:
-            from_file = apply_params(a, argv)
+            values, from_file = params_defaults(first.params)
         except ValueError as e:
             fail(prog, str(e))
-    values = {part: {name: getattr(a, option[2:].replace("-", "_")) for option, q, name in OPTIONS
-                     if q == part and hasattr(a, option[2:].replace("-", "_"))} for part in PARTS}
+        defaults.update(values)
+    if first.kind == "drawer":
+        defaults["--start-angle"] = 0.0
+    parser.set_defaults(**{_dest(option): value for option, value in defaults.items()})
+    return parser.parse_args(argv), from_file
+
+
+def parse_one_phase(prog: str, parser: argparse.ArgumentParser, argv: list[str] | None):
+    """A single opening's or closing's command line: the options (parse_door_args), the run's RunOptions
+    validated, --out created and the --video options checked (safedoor.video.VideoOptions, None without)."""
+    a, from_file = parse_door_args(prog, parser, argv)
+    opts = run_options(prog, a, argv, from_file)
+    prepare_out(prog, a.out)
+    return a, opts, video_options(prog, a)
+
+
+def run_options(prog: str, a: argparse.Namespace, argv: list[str] | None, from_file: dict[str, str] | None = None,
+                **scene) -> RunOptions:
+    """RunOptions from the parsed options (argv: the command line, to name the options it gives in messages;
+    from_file: where a --params file's values came from, parse_door_args; scene: DoorScene fields the script
+    sets itself), validated (StrategyParams.validate: K and B within the stable range of the 1 ms impedance
+    loop too); a bad value fails in one line naming its option, or the file's line and key."""
+    argv = sys.argv[1:] if argv is None else argv
+    from_file = from_file or {}
+    values = {part: {name: getattr(a, _dest(option)) for option, q, name in OPTIONS if q == part} for part in PARTS}
     if a.link is not None and a.realtime:
         fail(prog, f"--link {a.link}: lockstep only (with --realtime the emulator is another process: UDP)")
     opts = RunOptions(scene=DoorScene(**{**values["scene"], **scene}), params=StrategyParams(**values["params"]),

@@ -20,7 +20,7 @@ import sys
 
 from safedoor import video
 from safedoor.cli.common import one_line_interrupts
-from safedoor.cli.door_options import door_parser, prepare_out, run_one_phase, run_options, video_options
+from safedoor.cli.door_options import door_parser, parse_one_phase, run_one_phase
 from safedoor.door.door_task import run_door_opening
 
 PROG = "open_door.py"
@@ -29,10 +29,7 @@ PROG = "open_door.py"
 def parse(argv):
     p = door_parser(PROG, __doc__.split("\n\n")[0])
     video.add_options(p)
-    a = p.parse_args(argv)
-    opts = run_options(PROG, a, argv)
-    prepare_out(PROG, a.out)
-    return a, opts, video_options(PROG, a)
+    return parse_one_phase(PROG, p, argv)
 
 
 @one_line_interrupts(PROG)

@@ -6,14 +6,10 @@ import json
 import math
 from pathlib import Path
 
-# file key -> open_door.py option (its argparse dest is the option without "--", "-" as "_")
+# file key -> open_door.py option
 REQUIRED = {"stiffness": "--stiffness", "damping": "--damping"}
 OPTIONAL = {"ramp": "--ramp", "v_max": "--v-max", "f_brake": "--f-brake", "f_limit": "--f-limit"}
 TEXT = {"law": "--law"}  # the stop law's name (safedoor.door.strategy.LAWS); absent: the paper's
-
-
-def _given(argv: list[str], option: str) -> bool:
-    return any(tok == option or tok.startswith(option + "=") for tok in argv)
 
 
 def read_params(path: Path) -> dict[str, float | str]:
@@ -48,16 +44,12 @@ def read_params(path: Path) -> dict[str, float | str]:
     return out
 
 
-def apply_params(args, argv: list[str]) -> dict[str, str]:
-    """Sets on `args` (parsed options) each value of args.params that argv does not give itself; returns
-    where each value set came from, by option: "--params FILE:LINE: 'key'", for messages about its value."""
-    taken = {}
-    for option, value in read_params(args.params).items():
-        if not _given(argv, option):
-            setattr(args, option[2:].replace("-", "_"), value)
-            key = next(k for k, o in {**REQUIRED, **OPTIONAL, **TEXT}.items() if o == option)
-            taken[option] = f"--params {args.params}:{key_line(args.params, key)}: '{key}'"
-    return taken
+def params_defaults(path: Path) -> tuple[dict[str, float | str], dict[str, str]]:
+    """The file's values by option, for the parser's set_defaults (an option given on the command line wins),
+    and where each came from, by option: "--params FILE:LINE: 'key'", for messages about its value."""
+    values = read_params(path)
+    key_of = {option: key for key, option in {**REQUIRED, **OPTIONAL, **TEXT}.items()}
+    return values, {option: f"--params {path}:{key_line(path, key_of[option])}: '{key_of[option]}'" for option in values}
 
 
 def key_line(path: Path, key: str) -> int:
