@@ -4,6 +4,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from safedoor import _core
+
+QUALITY_NAMES = _core.FRI_QUALITY_NAMES  # FRI quality 0 UNACCEPTABLE .. 3 PERFECT
+
 
 def _met(ok: bool) -> str:
     return "met" if ok else "**missed**"
@@ -115,7 +119,6 @@ def instruction_counts() -> str:
 
 def targets(r: dict) -> list[tuple[str, str, str, bool]]:
     c, s, l, rt, b = r["controller"], r["scaling"], r["lockstep"], r["realtime"]["idle"], r["bare"]
-    q = {0: "UNACCEPTABLE", 1: "BAD", 2: "OK", 3: "PERFECT"}
     return [
         ("controller cycle, median", f"{c['median_us']:.2f} µs", "≤ 5 µs", c["median_us"] <= 5),
         ("controller cycle, p99.9", f"{c['p999_us']:.1f} µs", "≤ 25 µs", c["p999_us"] <= 25),
@@ -126,7 +129,8 @@ def targets(r: dict) -> list[tuple[str, str, str, bool]]:
         ("lockstep: real-time factor of the loop", f"{l['rtf_loop']:.1f}", "≥ 28", l["rtf_loop"] >= 28),
         ("lockstep floor: bare MuJoCo per 0.5 ms step", f"{b['us_per_step']:.2f} µs (old scene {_old_floor(b):.2f} µs)",
          "below the old scene's", b["us_per_step"] < _old_floor(b)),
-        ("real time, idle: lowest FRI quality", q[int(rt["worst"]["quality"])], "≥ OK", rt["worst"]["quality"] >= 2),
+        ("real time, idle: lowest FRI quality", QUALITY_NAMES[int(rt["worst"]["quality"])], "≥ OK",
+         rt["worst"]["quality"] >= _core.FRI_QUALITY_OK),
         ("real time, idle: KRC misses (miss_counter)", f"{rt['miss_counter']:.0f} in {rt['seconds']:.0f} s", "0",
          rt["miss_counter"] == 0),
     ] + _study_targets(r.get("study")) + _search_targets(study_search())
@@ -270,35 +274,19 @@ def busy_reading(idle: dict, busy: dict, fifo: bool) -> str:
 
 
 def write_report(info: dict, commands: dict, texts: dict, r: dict) -> str:
-    c, s, b, l, rt = r["controller"], r["scaling"], r["bare"], r["lockstep"], r["realtime"]
-    idle, busy = rt["idle"], rt.get("busy")
-    wake = idle.get("wakeup") or {}
-    fifo = idle["fifo_threads"]
-    fifo_note = ("Both 1 ms activities (the emulator's and FRI's) got `SCHED_FIFO`, priority 90."
-                 if fifo["controller"] >= 1 and fifo["emulator"] >= 1 else
-                 f"`SCHED_FIFO` was refused (threads with it: controller {fifo['controller']}, emulator "
-                 f"{fifo['emulator']}), so both 1 ms activities ran `SCHED_OTHER`.")
-    quality = ["UNACCEPTABLE", "BAD", "OK", "PERFECT"]
-    busy_note = "" if not busy else (
-        f"With the busy loop pinned to the second core: {busy['miss_counter']:.0f} misses (idle "
-        f"{idle['miss_counter']:.0f}), lowest quality {quality[int(busy['worst']['quality'])]}, "
-        f"{busy['superseded']:.0f} measurements superseded (idle {idle['superseded']:.0f}), the bare thread's "
-        f"wake-ups later than 500 µs {(busy.get('wakeup') or {}).get('over_500us', '?')} (idle "
-        f"{wake.get('over_500us', '?')}), hypervisor steal {busy['steal_s'] * 1e3:.0f} ms (idle "
-        f"{idle['steal_s'] * 1e3:.0f} ms); load average {busy['load'][0]:.1f} to {busy['load'][1]:.1f} (idle run "
-        f"{idle['load'][0]:.1f} to {idle['load'][1]:.1f}), the busy loop counting 1. "
-        + busy_reading(idle, busy, fifo["controller"] >= 1))
-    vs = {v["name"]: 100 * (v["us_per_step"] / b["us_per_step"] - 1) for v in b["variants"]}
+    """docs/benchmarks.md: the machine and the targets, then a section per benchmark with its command, its
+    output and the readings of its figures."""
+    runs = (info, commands, texts)
+    return (_header(info, r) + _controller_section(*runs, r["controller"]) + _scaling_section(*runs, r["scaling"])
+            + _lockstep_section(*runs, r["lockstep"]) + _model_section(*runs, r["bare"])
+            + _realtime_section(*runs, r["realtime"]) + study_section(info, commands, texts, r.get("study"))
+            + _video(info, commands, texts, r) + search_section(study_search()))
+
+
+def _header(info: dict, r: dict) -> str:
+    """The machine and every figure against its target."""
     rows = "\n".join(f"| {n} | {m} | {t} | {_met(ok)} |" for n, m, t, ok in targets(r))
-    stages = sorted(b["stages_us"].items(), key=lambda kv: -kv[1])
-    total = sum(b["stages_us"].values())
-    variants = "\n".join(f"| {v['name']} | {v['us_per_step']:.2f} µs | {vs[v['name']]:+.0f} % |" for v in b["variants"])
-    compute_us = c["decode_us"] + c["trajectory_generator_us"] + c["cartesian_impedance_us"] + c["encode_us"]
-    pc, st = l["per_cycle_us"], l["stepping_us"]
-    gain = 1 - st["1.0"] / st["0.01"]
-    step_note = (f"calls of 1 s would save about {100 * gain:.0f} % of that" if gain > 0.05
-                 else "longer calls would save nothing beyond the noise (5 %)")
-    out = f"""# Benchmarks
+    return f"""# Benchmarks
 
 Measured by `make bench` (`bench/run_all.sh`, which runs `bench/run_all.py`); this file and
 `docs/bench_scaling.png` are written by it. No test asserts a timing: `test/python/test_bench_smoke.py`
@@ -319,7 +307,13 @@ only runs each benchmark briefly so that they keep working.
 |---|---|---|---|
 {rows}
 
-## 1. Per-cycle cost of the controller side
+"""
+
+
+def _controller_section(info: dict, commands: dict, texts: dict, c: dict) -> str:
+    """1: the controller's cycle."""
+    compute_us = c["decode_us"] + c["trajectory_generator_us"] + c["cartesian_impedance_us"] + c["encode_us"]
+    return f"""## 1. Per-cycle cost of the controller side
 
 ```
 {commands['controller']}
@@ -343,7 +337,12 @@ three socket calls, which the real deployment makes too. The cycle does the same
 allocated {c['allocations']:.0f} times in {c['total_cycles']:.0f} cycles; read its tail (p99.9
 {c['p999_us']:.1f} µs) beside section 4's count of the late wake-ups of a bare thread on this machine.
 
-## 2. Scaling of the runtime
+"""
+
+
+def _scaling_section(info: dict, commands: dict, texts: dict, s: dict) -> str:
+    """2: the runtime's cost against components and connections."""
+    return f"""## 2. Scaling of the runtime
 
 ```
 {commands['scaling']}
@@ -367,7 +366,16 @@ of the cycle.
 
 {_loading(s)}
 
-## 3. Lockstep throughput and the model's cost
+"""
+
+
+def _lockstep_section(info: dict, commands: dict, texts: dict, l: dict) -> str:
+    """3: the lockstep run against bare physics, and where its cycle goes."""
+    pc, st = l["per_cycle_us"], l["stepping_us"]
+    gain = 1 - st["1.0"] / st["0.01"]
+    step_note = (f"calls of 1 s would save about {100 * gain:.0f} % of that" if gain > 0.05
+                 else "longer calls would save nothing beyond the noise (5 %)")
+    return f"""## 3. Lockstep throughput and the model's cost
 
 ```
 {commands['lockstep']}
@@ -410,7 +418,16 @@ records, and a port keeps its record schema instead of rebuilding it at every re
 
 {instruction_counts()}
 
-### The model
+"""
+
+
+def _model_section(info: dict, commands: dict, texts: dict, b: dict) -> str:
+    """3, the model: where a physics step goes, and the settings' variants."""
+    vs = {v["name"]: 100 * (v["us_per_step"] / b["us_per_step"] - 1) for v in b["variants"]}
+    stages = sorted(b["stages_us"].items(), key=lambda kv: -kv[1])
+    total = sum(b["stages_us"].values())
+    variants = "\n".join(f"| {v['name']} | {v['us_per_step']:.2f} µs | {vs[v['name']]:+.0f} % |" for v in b["variants"])
+    return f"""### The model
 
 ```
 {commands['bare']}
@@ -440,7 +457,15 @@ those pairs at every step (the variant "every pair tested", the old floor). {flo
 is the same, bit for bit: none of the pairs left out ever made a contact (`test_door_scene`, a whole opening
 through the box in both scenes). {settings_reading(vs)}
 
-## 4. Real time: two processes over loopback UDP
+"""
+
+
+def _realtime_section(info: dict, commands: dict, texts: dict, rt: dict) -> str:
+    """4: two processes over loopback UDP, idle and (if run) with a busy core."""
+    idle = rt["idle"]
+    wake = idle.get("wakeup") or {}
+    fifo_note, busy_note = _fifo_note(idle["fifo_threads"]), _busy_note(idle, rt.get("busy"))
+    return f"""## 4. Real time: two processes over loopback UDP
 
 ```
 {commands['realtime']}
@@ -465,8 +490,28 @@ first). An answer that misses its cycle puts the spread of the KRC's last 100 an
 above 0.5 ms, which is quality BAD for the next 100 cycles. The KRC's mean latency over 100 cycles never
 exceeded {idle['worst']['latency_s'] * 1e6:.0f} µs. {busy_note}
 """
-    return (out + study_section(info, commands, texts, r.get("study")) + _video(info, commands, texts, r)
-            + search_section(study_search()))
+
+
+def _fifo_note(fifo: dict) -> str:
+    return ("Both 1 ms activities (the emulator's and FRI's) got `SCHED_FIFO`, priority 90."
+            if fifo["controller"] >= 1 and fifo["emulator"] >= 1 else
+            f"`SCHED_FIFO` was refused (threads with it: controller {fifo['controller']}, emulator "
+            f"{fifo['emulator']}), so both 1 ms activities ran `SCHED_OTHER`.")
+
+
+def _busy_note(idle: dict, busy: dict | None) -> str:
+    """The busy run's figures beside the idle one's ("" without a busy run)."""
+    if not busy:
+        return ""
+    wake = idle.get("wakeup") or {}
+    return (f"With the busy loop pinned to the second core: {busy['miss_counter']:.0f} misses (idle "
+            f"{idle['miss_counter']:.0f}), lowest quality {QUALITY_NAMES[int(busy['worst']['quality'])]}, "
+            f"{busy['superseded']:.0f} measurements superseded (idle {idle['superseded']:.0f}), the bare thread's "
+            f"wake-ups later than 500 µs {(busy.get('wakeup') or {}).get('over_500us', '?')} (idle "
+            f"{wake.get('over_500us', '?')}), hypervisor steal {busy['steal_s'] * 1e3:.0f} ms (idle "
+            f"{idle['steal_s'] * 1e3:.0f} ms); load average {busy['load'][0]:.1f} to {busy['load'][1]:.1f} (idle run "
+            f"{idle['load'][0]:.1f} to {idle['load'][1]:.1f}), the busy loop counting 1. "
+            + busy_reading(idle, busy, idle["fifo_threads"]["controller"] >= 1))
 
 
 def _video(info: dict, commands: dict, texts: dict, r: dict) -> str:
