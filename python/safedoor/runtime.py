@@ -159,7 +159,26 @@ class _Operations(Mapping):
         return len(self._h.operation_names)
 
 
-class Component:
+class _Lifecycle:
+    """configure, start, stop and cleanup of a component or of a whole deployment (``_h``, its handle), each a
+    RefusedError when the transition cannot be made."""
+
+    _h: Any
+
+    def configure(self) -> None:
+        self._h.configure()
+
+    def start(self) -> None:
+        self._h.start()
+
+    def stop(self) -> None:
+        self._h.stop()
+
+    def cleanup(self) -> None:
+        self._h.cleanup()
+
+
+class Component(_Lifecycle):
     """One component instance of a deployment: state, lifecycle, properties, ports, operations."""
 
     def __init__(self, handle: _core.Component):
@@ -175,18 +194,6 @@ class Component:
     activity_stats = property(lambda self: self._h.activity_stats, doc="cycles, overruns, last/mean/max cycle time")
     activity_kind = property(lambda self: self._h.activity_kind)
 
-    def configure(self) -> None:
-        self._h.configure()
-
-    def start(self) -> None:
-        self._h.start()
-
-    def stop(self) -> None:
-        self._h.stop()
-
-    def cleanup(self) -> None:
-        self._h.cleanup()
-
     def recover(self) -> None:
         self._h.recover()
 
@@ -197,11 +204,11 @@ class Component:
         return f"<Component {self.name} ({self.type}) {self.state}>"
 
 
-class Deployment:
+class Deployment(_Lifecycle):
     """A deployment file loaded, validated and built. Lockstep (simulated time, deterministic) by default."""
 
     def __init__(self, core: _core.Deployment):
-        self._d = core
+        self._h = core
 
     @classmethod
     def load(cls, path: str | Path, overrides: dict[str, Any] | None = None, lockstep: bool = True) -> "Deployment":
@@ -210,52 +217,40 @@ class Deployment:
         Raises DeploymentError listing every problem (file:line: element: message)."""
         return cls(_core.Deployment.load(str(path), dict(overrides or {}), lockstep))
 
-    def configure(self) -> None:
-        self._d.configure()
-
-    def start(self) -> None:
-        self._d.start()
-
-    def stop(self) -> None:
-        self._d.stop()
-
-    def cleanup(self) -> None:
-        self._d.cleanup()
-
     def apply_auto(self) -> None:
         """Configure the AutoConf components and start the AutoStart ones, as safedoor-deploy does."""
-        self._d.apply_auto()
+        self._h.apply_auto()
 
     def step(self, seconds: float) -> None:
         """Lockstep only: advance simulated time by ``seconds`` (the GIL is released meanwhile)."""
-        self._d.step(float(seconds))
+        self._h.step(float(seconds))
 
     @property
     def time(self) -> float:
-        return self._d.time
+        return self._h.time
 
     @property
     def path(self) -> str:
-        return self._d.path
+        return self._h.path
 
     @property
     def lockstep(self) -> bool:
-        return self._d.lockstep
+        return self._h.lockstep
 
     @property
     def components(self) -> list[str]:
-        return list(self._d.component_names)
+        return list(self._h.component_names)
 
     @property
     def connections(self) -> list[dict]:
         """Each connection: name, policy (DATA, BUFFER, CIRCULAR_BUFFER), size, writer, readers."""
-        return list(self._d.connections)
+        return list(self._h.connections)
 
     def __contains__(self, name: str) -> bool:
-        return name in self._d
+        return name in self._h
 
     def __getitem__(self, name: str) -> Component:
-        return Component(self._d[name])
+        return Component(self._h[name])
 
     def __enter__(self) -> "Deployment":
         return self
@@ -266,6 +261,6 @@ class Deployment:
     def close(self) -> None:
         """Stop and clean up every component (reverse order)."""
         try:
-            self._d.stop()
+            self._h.stop()
         finally:
-            self._d.cleanup()
+            self._h.cleanup()
