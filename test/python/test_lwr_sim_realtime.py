@@ -11,7 +11,7 @@ import safedoor
 from conftest import BIN, ROOT
 from safedoor.task.link import free_udp_port
 
-QUALITY_OK = 2
+QUALITY_OK = safedoor._core.FRI_QUALITY_OK  # the lowest FRI quality at which the KRC may be commanded
 
 REMOTE_XML = """<?xml version="1.0" encoding="UTF-8"?>
 <properties>
