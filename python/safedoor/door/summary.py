@@ -1,6 +1,6 @@
 """summary.json of a run (docs/outputs.md), declared once: RunSummary lists every field with its type, in the
 file's order, and every path that ends a run (it ran, it stopped short, its link failed) builds one, so that
-each has every field. as_dict() is the file's JSON object; the command lines add "params" to it."""
+each has every field. as_dict() is the file's JSON object, all but "params" (the options of the run)."""
 from __future__ import annotations
 
 import math
