@@ -1,5 +1,5 @@
 // Registers every component type of the control stack, once. The Python module and the tests call it.
-// The sample components (components/samples) are not among them: samples::register_components().
+// Test equipment (the fault proxy, the sample components) is offered as a module that a deployment Imports.
 #include "register_all.hpp"
 
 #include <mutex>
@@ -23,6 +23,9 @@
 #endif
 #ifdef SAFEDOOR_HAS_VIDEO
 #include "video/register.hpp"
+#endif
+#ifdef SAFEDOOR_HAS_SAMPLES
+#include "samples/register.hpp"
 #endif
 
 namespace safedoor {
@@ -48,6 +51,10 @@ void register_all_components() {
 #endif
 #ifdef SAFEDOOR_HAS_VIDEO
     video::register_components();
+#endif
+#ifdef SAFEDOOR_HAS_SAMPLES
+    // Test equipment: the sample deployment (samples/sample_counter.xml) and the runtime's tests Import it.
+    samples::offer_module();
 #endif
   });
 }

@@ -10,8 +10,7 @@ find_package(pybind11 2.12 CONFIG REQUIRED HINTS ${SAFEDOOR_PYBIND11_DIR})
 pybind11_add_module(_core NO_EXTRAS src/module.cpp src/errors.cpp src/values.cpp src/deployment.cpp src/component.cpp
                     src/port.cpp src/kinematics.cpp src/door_dynamics.cpp
                     src/body_regions.cpp)
-# safedoor_samples: Counter and Adder, registered only when asked (register_sample_components()).
-target_link_libraries(_core PRIVATE safedoor_all_components safedoor_samples safedoor_kinematics safedoor_door_scene)
+target_link_libraries(_core PRIVATE safedoor_all_components safedoor_kinematics safedoor_door_scene)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/safedoor
   LIBRARY_OUTPUT_DIRECTORY_RELEASE ${CMAKE_CURRENT_SOURCE_DIR}/safedoor

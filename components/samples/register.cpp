@@ -8,13 +8,24 @@
 
 namespace safedoor::samples {
 
-void register_components() {
+namespace {
+
+void add_types() {
   static std::once_flag once;
   std::call_once(once, [] {
     auto& f = ComponentFactory::instance();
     f.add<Counter>("Counter", "sample component: counts its cycles (components/samples)");
     f.add<Adder>("Adder", "sample component: adds two inputs (components/samples)");
   });
+}
+
+}  // namespace
+
+void offer_module() { ComponentFactory::instance().offer_module(kModule, {"Counter", "Adder"}, add_types); }
+
+void register_components() {
+  offer_module();
+  ComponentFactory::instance().import_module(kModule);
 }
 
 }  // namespace safedoor::samples

@@ -1,8 +1,12 @@
 #pragma once
 
 namespace safedoor::samples {
-// Registers the sample components Counter and Adder in ComponentFactory::instance(); safe to call more
-// than once. Not part of register_all_components(): tests, benches and the sample deployment
-// (sample_counter.xml, `safedoor-deploy --samples`) ask for them.
+// The module of the sample components Counter and Adder: test equipment, whose types a deployment registers
+// by Importing it (sample_counter.xml does).
+inline constexpr const char* kModule = "safedoor_samples";
+// Offers the module in ComponentFactory::instance() (register_all_components() does).
+void offer_module();
+// Offers the module and registers its types now, as an Import would (C++ tests, benches); safe to call more
+// than once.
 void register_components();
 }  // namespace safedoor::samples

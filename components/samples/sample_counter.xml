@@ -1,9 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The runtime's sample deployment: a 1 kHz counter whose count feeds an adder run as its slave,
      and an event-driven adder woken by the first adder's sum. Counter and Adder are sample components
-     (components/samples), offered on request: safedoor-deploy with its samples option, or
-     safedoor.register_sample_components() in Python. -->
+     (components/samples), test equipment registered only by this Import of their module. -->
 <properties>
+  <simple name="Import" type="string"><value>safedoor_samples</value></simple>
+
   <struct name="sums" type="ConnPolicy">
     <simple name="type" type="short"><value>2</value></simple>
     <simple name="size" type="short"><value>16</value></simple>

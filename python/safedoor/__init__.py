@@ -8,7 +8,6 @@ The public task API (docs/task-api.md):
 
 The runtime (docs/runtime.md):
 
-    safedoor.register_sample_components()  # Counter and Adder (components/samples)
     d = safedoor.Deployment.load("components/samples/sample_counter.xml", overrides={"Counter.step": 2})
     d.apply_auto()              # configure AutoConf components, start AutoStart ones
     d.step(1.0)                 # lockstep: one simulated second
@@ -18,8 +17,7 @@ from __future__ import annotations
 
 from safedoor.errors import (ConfigError, DeploymentError, Error, FileFormatError, ParameterError, RefusedError,
                              RunError)
-from safedoor.runtime import (Component, Deployment, Port, Record, component_types, describe_component_types,
-                              register_sample_components)
+from safedoor.runtime import Component, Deployment, Port, Record, component_types, describe_component_types
 from safedoor.task.command import Command
 from safedoor.task.link import Link, SceneRecording, ToolState, open_link
 from safedoor.door.scene import DoorScene
@@ -28,4 +26,4 @@ from safedoor.task.task import PeriodSample, PhaseResult, RunRecorder, Sampler, 
 __all__ = ["Command", "Component", "ConfigError", "Deployment", "DeploymentError", "DoorScene", "Error", "FileFormatError",
            "Link", "ParameterError", "PeriodSample", "PhaseResult", "Port", "Record", "RefusedError", "RunError",
            "RunRecorder", "Sampler", "SceneRecording", "Stop", "Task", "ToolState", "component_types",
-           "describe_component_types", "open_link", "register_sample_components", "run_task"]
+           "describe_component_types", "open_link", "run_task"]

@@ -17,12 +17,6 @@ def component_types() -> list[str]:
     return list(_core.component_types())
 
 
-def register_sample_components() -> None:
-    """Also offer the sample components Counter and Adder (components/samples, used by its sample_counter.xml
-    and the runtime's tests); the control stack's types are always registered. Safe to call more than once."""
-    _core.register_sample_components()
-
-
 def describe_component_types() -> str:
     """Every registered type with its properties (type, default, unit, description), ports and operations."""
     return _core.describe_component_types()

@@ -1,6 +1,5 @@
 // safedoor._core.Deployment: load a deployment file, run its lifecycle, step it; the registered types.
 #include "runtime/factory.hpp"
-#include "samples/register.hpp"
 
 #include "binding.hpp"
 
@@ -31,8 +30,6 @@ std::shared_ptr<Deployment> load(const std::string& path, const py::dict& overri
 
 void bind_component_types(py::module_& m) {
   m.def("component_types", [] { return ComponentFactory::instance().types(); }, "Registered component type names.");
-  m.def("register_sample_components", &samples::register_components,
-        "Also offer the sample components Counter and Adder (components/samples); safe to call more than once.");
   m.def("describe_component_types", &describe_component_types,
         "Every registered type with its properties, ports and operations (as safedoor-deploy --list prints).");
 }

@@ -30,10 +30,7 @@ SAMPLE = ROOT / "components" / "samples" / "sample_counter.xml"
 
 @pytest.fixture
 def sample() -> Path:
-    """The sample deployment of Counter and Adder (components/samples), registered in this process."""
-    import safedoor
-
-    safedoor.register_sample_components()
+    """The sample deployment of Counter and Adder (components/samples); it Imports their module."""
     return SAMPLE
 
 

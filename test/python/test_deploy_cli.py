@@ -12,14 +12,14 @@ def run(*args, timeout=60):
 
 
 def test_lockstep_run_prints_a_summary(sample):
-    r = run(sample, "--samples", "--lockstep", "--duration", "1")
+    r = run(sample, "--lockstep", "--duration", "1")
     assert r.returncode == 0, r.stderr
     assert "1.000 s simulated" in r.stdout
     assert "Counter (Counter): Stopped, PeriodicActivity 1001 cycles" in r.stdout
 
 
 def test_real_time_run_for_a_duration(sample):
-    r = run(sample, "--samples", "--duration", "0.3")
+    r = run(sample, "--duration", "0.3")
     assert r.returncode == 0, r.stderr
     assert "ran real time" in r.stdout
 
@@ -30,7 +30,7 @@ def test_sigint_stops_cleanly(sample):
     import signal
 
     ready_r, ready_w = os.pipe()  # --ready-fd: the signal is sent once the deployment runs, however slow the start
-    p = subprocess.Popen([str(BIN / "safedoor-deploy"), str(sample), "--samples", "--ready-fd", str(ready_w)],
+    p = subprocess.Popen([str(BIN / "safedoor-deploy"), str(sample), "--ready-fd", str(ready_w)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, pass_fds=(ready_w,))
     os.close(ready_w)
     readable, _, _ = select.select([ready_r], [], [], 30.0)
@@ -43,16 +43,18 @@ def test_sigint_stops_cleanly(sample):
     assert "Counter (Counter): Stopped" in out
 
 
-def test_list_shows_types_with_their_interface():
-    r = run("--list", "--samples")
-    assert r.returncode == 0
-    assert "Counter: sample component" in r.stdout
-    assert "step (int) = 1 range [-1000, 1000]: increment per cycle" in r.stdout
-    assert "reset() -> double: set the count back" in r.stdout
-    assert "add(n: double [amount to add]) -> double: add n to the count" in r.stdout
+def test_list_shows_types_with_their_interface(sample):
+    import safedoor
+
+    safedoor.Deployment.load(sample).close()  # its Import registers Counter, whose interface --list prints
+    listed = safedoor.describe_component_types()
+    assert "Counter: sample component" in listed
+    assert "step (int) = 1 range [-1000, 1000]: increment per cycle" in listed
+    assert "reset() -> double: set the count back" in listed
+    assert "add(n: double [amount to add]) -> double: add n to the count" in listed
 
 
-def test_the_sample_components_are_offered_only_with_samples(sample):
+def test_the_test_equipment_is_registered_only_where_a_deployment_imports_it(sample, tmp_path):
     r = run("--list")
     assert r.returncode == 0
     assert "FRIComponent: " in r.stdout and "LWRSim: " in r.stdout
@@ -60,10 +62,15 @@ def test_the_sample_components_are_offered_only_with_samples(sample):
     assert "UdpFaultProxy: " not in r.stdout
     assert ("module safedoor_fault_proxy (its types are registered when a deployment Imports it): UdpFaultProxy"
             in r.stdout), r.stdout
-    assert "Counter" not in r.stdout and "Adder" not in r.stdout
-    r = run(sample, "--lockstep", "--duration", "1")
+    assert ("module safedoor_samples (its types are registered when a deployment Imports it): Counter Adder"
+            in r.stdout), r.stdout
+    without_import = tmp_path / "no_import.xml"
+    without_import.write_text(sample.read_text().replace(
+        '<simple name="Import" type="string"><value>safedoor_samples</value></simple>', ''))
+    r = run(without_import, "--lockstep", "--duration", "1")
     assert r.returncode == 2
-    assert "unknown component type 'Counter'" in r.stderr and "(a sample component: add --samples)" in r.stderr, r.stderr
+    assert ("component type 'Counter' is in module 'safedoor_samples', registered only on request: add <simple "
+            'name="Import" type="string"><value>safedoor_samples</value></simple>') in r.stderr, r.stderr
 
 
 def test_malformed_file_gives_its_problems_and_status_2(tmp_path):
@@ -94,7 +101,7 @@ def test_bad_options_give_one_line_and_status_2(sample):
 
 
 def test_bad_override_names_the_option(sample):
-    r = run(sample, "--samples", "--set", "Counter.step=x", "--lockstep", "--duration", "1")
+    r = run(sample, "--set", "Counter.step=x", "--lockstep", "--duration", "1")
     assert r.returncode == 2
     assert r.stderr.strip() == "--set Counter.step=x: Counter.step: 'x' is not an integer"
 

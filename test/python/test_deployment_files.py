@@ -67,7 +67,6 @@ VALUES = ["", "x", "nan", "inf", "-inf", "-1", "0", "1e309", "999999999999999999
 
 @pytest.fixture(scope="module")
 def deployment_copy(tmp_path_factory):
-    safedoor.register_sample_components()  # the sample deployment's Counter and Adder
     d = tmp_path_factory.mktemp("deployment")
     for f in FILES:
         shutil.copy(SOURCES[f], d / f)

@@ -89,7 +89,8 @@ def test_host_writes_unconnected_input_only(sample):
 
 def test_deployment_error_lists_every_problem(tmp_path):
     bad = tmp_path / "bad.xml"
-    bad.write_text('<properties>\n  <struct name="A" type="Nope">\n  </struct>\n'
+    bad.write_text('<properties>\n  <simple name="Import" type="string"><value>safedoor_samples</value></simple>\n'
+                   '  <struct name="A" type="Nope">\n  </struct>\n'
                    '  <struct name="B" type="Counter">\n'
                    '    <struct name="Properties" type="PropertyBag">\n'
                    '      <simple name="step" type="double"><value>1</value></simple>\n'
@@ -97,8 +98,8 @@ def test_deployment_error_lists_every_problem(tmp_path):
     with pytest.raises(safedoor.DeploymentError) as e:
         safedoor.Deployment.load(bad)
     assert len(e.value.problems) == 2
-    assert e.value.problems[0].startswith(f"{bad}:2: ")
-    assert e.value.problems[1].startswith(f"{bad}:6: ")
+    assert e.value.problems[0].startswith(f"{bad}:3: ")
+    assert e.value.problems[1].startswith(f"{bad}:7: ")
     assert "wrong value type for property 'step'" in e.value.problems[1]
 
 

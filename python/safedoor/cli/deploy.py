@@ -9,7 +9,6 @@ import time
 from safedoor.cli.common import OneLineParser, fail
 
 PROG = "safedoor-deploy"
-SAMPLE_TYPES = ("Counter", "Adder")  # what --samples offers (components/samples/register.cpp)
 
 
 def _parse_set(text: str) -> tuple[str, str]:
@@ -72,9 +71,6 @@ def _parser() -> OneLineParser:
                         "valid: (0, inf) s)")
     p.add_argument("--list", action="store_true",
                    help="list every component type with its interface and exit (default: off)")
-    p.add_argument("--samples", action="store_true",
-                   help="also offer the sample components Counter and Adder (components/samples/sample_counter.xml) "
-                        "(default: off)")
     p.add_argument("--final-json", metavar="FILE",
                    help="at the end, write every component's state and output ports' last values to FILE "
                         "(default: none; valid: a writable path)")
@@ -101,8 +97,6 @@ def _load(safedoor, args):
         return safedoor.Deployment.load(args.file, overrides=overrides, lockstep=args.lockstep)
     except safedoor.DeploymentError as e:
         for line in e.problems:
-            if not args.samples and any(f"unknown component type '{t}'" in line for t in SAMPLE_TYPES):
-                line += " (a sample component: add --samples)"
             print(line, file=sys.stderr)
         return None
 
@@ -158,8 +152,6 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     import safedoor  # after parsing, so that --help works even without the extension
 
-    if args.samples:
-        safedoor.register_sample_components()
     if args.list:
         print(safedoor.describe_component_types(), end="")
         return 0
