@@ -4,27 +4,11 @@
 // Each cycle: 0_E T = 0_W T W_T_E (9); in the first cycle after start D = E (6); K, B, F_d and the
 // tool are copied from the last command (7); D integrates the commanded velocity, expressed in E (8),
 // over the cycle's period Δι: as a slave of FRIComponent, the KRC's time since the last measurement.
-//
-// Compliant directions (zero stiffness, (15)). The paper integrates D in every direction. We let D
-// FOLLOW the measured pose in those directions (property compliant_follow_measured, default true):
-// there the spring produces no force either way, but a D that keeps its start orientation while the
-// door turns the tool by 90° carries a 90° orientation error and a growing sideways offset, so any
-// later stiffness in those directions (a phase change, a stiffer task) would jump, and the error
-// would approach the pi ambiguity of A^-1 (1). Following keeps D's frame aligned with E's, and D
-// differs from E only along stiff axes. test/controllers/test_door_arc.cpp runs both over a 90° arc:
-// the door opens alike (same F_z, no force elsewhere), but as written D ends 90° off the tool and
-// 1.3 mm aside, so stiffening to 4000 N/m, 50 Nm/rad there would jump by 79 Nm and 5 N.
-// Before the first command D always follows E in the axes where initial_stiffness is zero (the arm
-// floats there; the first command must not find a spring stretched by the floating).
-//
-// Watchdog: no command for longer than watchdog_s zeroes the velocity (D stops where it is, K, B,
-// F_d and tool are kept, so the arm keeps its impedance with no jump); the setpoint's flag and the
-// watchdogTripped port say so until a new command arrives.
-//
-// The stop law "bounded" (controllers/stop_law.hpp): on the axes where the command carries a force limit,
-// every cycle (18) brakes D's velocity on the force measured in that cycle (FRI's estExtTcpFT moved to E),
-// and D is pulled back towards E while the force exceeds F_l. A command without force limits (the paper's
-// law) leaves D as (8) integrates it. With a limit but no force measured yet, D does not move on those axes.
+// In compliant directions (zero stiffness, (15)) D follows the measured pose (compliant_follow_measured),
+// and before the first command D follows E where initial_stiffness is zero. No command for watchdog_s
+// zeroes the velocity (K, B, F_d and tool kept). The stop law "bounded" (stop_law.hpp) brakes D by (18)
+// on the axes where the command carries a force limit. Why, and what each choice changes: docs/opening.md,
+// "The trajectory generator".
 #pragma once
 #include "controllers/cartesian_types.hpp"
 #include "runtime/component.hpp"

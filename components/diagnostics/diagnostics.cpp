@@ -101,28 +101,40 @@ void Diagnostics::check_components() noexcept {
 void Diagnostics::updateHook(const Cycle&) {
   level_ = Level::Ok;
   std::snprintf(message_, sizeof message_, "OK");
+  check_fri_link();
+  check_force_and_speed();
+  check_saturation_and_watchdog();
+  check_components();
+  record_.level = level_;
+  record_out_.write(record_);
+  level_out_.write(static_cast<int64_t>(level_));
+}
 
+// The FRI link: the KRC leaving command mode, a poor quality, datagrams from a foreign host.
+void Diagnostics::check_fri_link() noexcept {
   fri::FriStatus fri;
-  if (fri_in_.read(fri) != FlowStatus::NoData) {
-    record_.fri_state = fri.state;
-    record_.fri_quality = fri.quality;
-    record_.link = fri.link;
-    record_.rejected_packets = fri.rejected;
-    if (fri.state == fri::FriState::Command) seen_command_mode_ = true;
-    if (seen_command_mode_) record_.min_quality = std::min(record_.min_quality, record_.fri_quality);
-    if (seen_command_mode_ && fri.state != fri::FriState::Command)
-      raise(Level::Error, "the KRC left command mode (FRI quality %s)", fri::to_string(fri.quality));
-    else if (static_cast<double>(record_.fri_quality) < quality_warn_below_)
-      raise(Level::Warn, "FRI quality %s (answer rate %.2f, %u misses)", fri::to_string(fri.quality),
-            fri.link.answer_rate, fri.link.miss_counter);
-    if (fri.foreign > 0) {
-      const std::uint32_t h = fri.foreign_host;
-      raise(Level::Warn, "FRI ignored %llu datagrams from %u.%u.%u.%u:%u, not the KRC the link is locked to",
-            static_cast<unsigned long long>(fri.foreign), (h >> 24) & 0xffu, (h >> 16) & 0xffu, (h >> 8) & 0xffu,
-            h & 0xffu, static_cast<unsigned>(fri.foreign_port));
-    }
+  if (fri_in_.read(fri) == FlowStatus::NoData) return;
+  record_.fri_state = fri.state;
+  record_.fri_quality = fri.quality;
+  record_.link = fri.link;
+  record_.rejected_packets = fri.rejected;
+  if (fri.state == fri::FriState::Command) seen_command_mode_ = true;
+  if (seen_command_mode_) record_.min_quality = std::min(record_.min_quality, record_.fri_quality);
+  if (seen_command_mode_ && fri.state != fri::FriState::Command)
+    raise(Level::Error, "the KRC left command mode (FRI quality %s)", fri::to_string(fri.quality));
+  else if (static_cast<double>(record_.fri_quality) < quality_warn_below_)
+    raise(Level::Warn, "FRI quality %s (answer rate %.2f, %u misses)", fri::to_string(fri.quality),
+          fri.link.answer_rate, fri.link.miss_counter);
+  if (fri.foreign > 0) {
+    const std::uint32_t h = fri.foreign_host;
+    raise(Level::Warn, "FRI ignored %llu datagrams from %u.%u.%u.%u:%u, not the KRC the link is locked to",
+          static_cast<unsigned long long>(fri.foreign), (h >> 24) & 0xffu, (h >> 16) & 0xffu, (h >> 8) & 0xffu,
+          h & 0xffu, static_cast<unsigned>(fri.foreign_port));
   }
+}
 
+// Every 1 ms wrench and twist since the last update: the peaks, and the safety limits on them.
+void Diagnostics::check_force_and_speed() noexcept {
   Vector6 w, v;
   while (wrench_in_.read(w) == FlowStatus::NewData) {
     record_.force_z_n = w(2);
@@ -140,7 +152,10 @@ void Diagnostics::updateHook(const Cycle&) {
     raise(Level::Error, "tool force %.1f N above the safety limit %.1f N", record_.peak_force_n, force_limit_n_);
   if (record_.peak_speed_mps > speed_limit_mps_)
     raise(Level::Error, "tool speed %.3f m/s above the safety limit %.3f m/s", record_.peak_speed_mps, speed_limit_mps_);
+}
 
+// The controller's clamped-torque count and the task watchdog.
+void Diagnostics::check_saturation_and_watchdog() noexcept {
   int64_t sat = 0;
   if (saturated_in_.read(sat) != FlowStatus::NoData) {
     if (sat > record_.saturated_cycles)
@@ -152,11 +167,6 @@ void Diagnostics::updateHook(const Cycle&) {
     record_.watchdog_tripped = wd;
     if (wd) raise(Level::Warn, "no task command within the watchdog time: velocity zeroed");
   }
-  check_components();
-
-  record_.level = level_;
-  record_out_.write(record_);
-  level_out_.write(static_cast<int64_t>(level_));
 }
 
 void register_components() {

@@ -28,6 +28,9 @@ class Diagnostics : public Component {
 
  private:
   void raise(Level level, const char* fmt, ...) noexcept __attribute__((format(printf, 3, 4)));
+  void check_fri_link() noexcept;
+  void check_force_and_speed() noexcept;
+  void check_saturation_and_watchdog() noexcept;
   void check_components() noexcept;
 
   // Safety monitors: above these the record is ERROR (the task layer stops on it).

@@ -1,7 +1,9 @@
 #include "fault_proxy/udp_fault_proxy.hpp"
+#include "fault_proxy/register.hpp"
 
 #include "fri/fri_types.hpp"
 #include "runtime/activity.hpp"
+#include "runtime/factory.hpp"
 
 #include <algorithm>
 #include <exception>
@@ -300,6 +302,12 @@ bool UdpFaultProxy::chance(double rate) noexcept {
   if (rate <= 0.0) return false;
   if (rate >= 1.0) return true;
   return unit_(rng_) < rate;
+}
+
+void register_components() {
+  ComponentFactory::instance().add<UdpFaultProxy>(
+      "UdpFaultProxy", "a bad network between KRC and remote: drops, delays, duplicates, reorders and "
+                       "corrupts FRI datagrams at given rates (fault-injection runs; components/fault_proxy)");
 }
 
 }  // namespace safedoor::faults

@@ -1,38 +1,18 @@
 // UdpFaultProxy: a bad network between the KRC and the remote, for fault-injection runs (instance
 // `FaultProxy` in deployment/door_sim_faults.xml). It takes the remote's place for the KRC and the
-// KRC's place for the remote, so neither end changes:
-//   - the KRC (LWRSim) sends its measurements to krc_side_port; each is forwarded, from a second,
-//     ephemeral socket, to remote_host:remote_port (the FRI component);
-//   - the remote answers to the address the measurement came from, that second socket; each answer
-//     is forwarded, from krc_side_port, to the address the last measurement came from (the KRC
-//     accepts answers only from where it sends, docs/fri-1.0-wire.md "General").
+// KRC's place for the remote, so neither end changes: measurements arrive on krc_side_port and go on,
+// from a second socket, to remote_host:remote_port; answers go back from krc_side_port to where the last
+// measurement came from (docs/safety.md, "The fault proxy", has the whole behaviour).
 //
-// Each datagram, in each direction independently (msr_: measurements KRC -> remote, cmd_: commands
-// remote -> KRC), is decided once on arrival, with its own rate per fault, in this order:
-//   dropped        never forwarded;
-//   corrupted      corrupt_mode "flip": flip_bytes random bytes XORed with a random non-zero byte
-//                  (header included, so size and id faults too); "nan": a quiet NaN written over a
-//                  random float of the robot data (measurement) or robot command (command), which
-//                  the decoders must refuse; "mixed": either, evenly;
-//   delayed        held for delay_s plus a uniform [0, delay_jitter_s);
-//   reordered      held until the next datagram of its direction has gone out, then sent right
-//                  after it (or after max_hold_s if none comes);
-//   duplicated     sent twice in a row.
-// Faults apply from faults_from_s until faults_until_s (0: no end) on the component's clock
-// (the cycle's time: simulated in lockstep, CLOCK_MONOTONIC in real time); outside that window every
-// datagram is forwarded at once. Decisions come from std::mt19937_64 seeded with `seed` at configure,
-// so a lockstep run with faults is as repeatable as one without.
+// Each datagram, in each direction on its own (msr_: KRC -> remote, cmd_: remote -> KRC), is decided once
+// on arrival, with a rate per fault, in this order: dropped, corrupted (corrupt_mode flip, nan or mixed),
+// delayed, reordered, duplicated; from faults_from_s until faults_until_s on the cycle's clock, seeded by
+// `seed` at configure, so a lockstep run with faults is as repeatable as one without.
 //
-// Event-driven on its two sockets (FileDescriptorActivity; with link "in_process", woken by the
-// in-process link's trigger instead) with a Timeout, which is the resolution
-// of the delays: a held datagram goes out at the first wake-up at or after its due time. In lockstep
-// that is exact to the Timeout; in real time poll() rounds the Timeout to whole milliseconds.
-//
-// Counters on the output port `stats` (names: operation stat_names). Rates and times may also be
-// changed while it runs with the operation set_fault(name, value), executed between two cycles.
-//
-// The per-cycle path allocates nothing and throws nothing: held datagrams sit in a pre-sized pool
-// of slots; when the pool is full a datagram is forwarded at once instead (counted in pool_full).
+// Event-driven on its two sockets with a Timeout, the resolution of the delays. Counters on the port
+// `stats` (operation stat_names); set_fault(name, value) changes a rate while it runs. The per-cycle path
+// allocates nothing and throws nothing: held datagrams sit in a pre-sized pool (full: forwarded at once,
+// counted in pool_full).
 #pragma once
 
 #include "net/datagram_link.hpp"

@@ -13,6 +13,5 @@ target_link_libraries(safedoor_fri_codec PUBLIC Eigen3::Eigen)
 add_library(safedoor_fri STATIC
   peer_lock.cpp
   fri_component.cpp
-  register.cpp
 )
 target_link_libraries(safedoor_fri PUBLIC safedoor_fri_codec safedoor_net safedoor_runtime)

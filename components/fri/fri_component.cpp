@@ -1,6 +1,8 @@
 #include "fri/fri_component.hpp"
+#include "fri/register.hpp"
 
 #include "runtime/activity.hpp"
+#include "runtime/factory.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -345,6 +347,11 @@ bool FRIComponent::check_timeout(const Cycle& cycle) noexcept {
   std::snprintf(why, sizeof why, "no FRI measurement for %.3f s on %s", silent, endpoint_);
   error(why);
   return true;
+}
+
+void register_components() {
+  ComponentFactory::instance().add<FRIComponent>(
+      "FRIComponent", "remote side of the KUKA FRI 1.0 link over UDP (components/fri)");
 }
 
 }  // namespace safedoor::fri

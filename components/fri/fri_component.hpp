@@ -1,35 +1,15 @@
 // FRIComponent: the remote side of the FRI 1.0 link (instance `FRI` in deployments), after RCPRG's
-// lwr_hardware FRIComponent. Clocked by the KRC (docs/fri-1.0-wire.md, "General"): its EventDrivenActivity
-// wakes when a measurement datagram is readable, and each cycle
-//   1. drains the link (property link: UDP, or for lockstep runs in one process the in-process link
-//      of datagram_link.hpp, which wakes the activity through its trigger): every waiting datagram
-//      is decoded; malformed, stale and duplicate ones are dropped and counted; a valid one from
-//      another source than the KRC the link is locked to (krc_host/krc_port; unset: the first valid
-//      sender of the session) is ignored and counted (`foreign`, one warning on stderr, the newest
-//      source in friStatus); the newest valid measurement is kept;
+// lwr_hardware FRIComponent. Clocked by the KRC: its EventDrivenActivity wakes when a measurement datagram
+// is readable, and each cycle
+//   1. drains the link: malformed, stale, duplicate and foreign datagrams are dropped and counted; the
+//      newest valid measurement is kept;
 //   2. publishes that measurement on the output ports (SI, x y z ax ay az);
-//   3. runs the slaves (trajectory generator, Cartesian impedance), which write the input ports, in
-//      the KRC's cycle: their period is the sequence steps since the last measurement times the
-//      KRC's sample time, so the wall clock's jitter never reaches (8) or (11);
+//   3. runs its slaves in the KRC's cycle (their period: the sequence steps since the last measurement
+//      times the KRC's sample time, so the wall clock's jitter never reaches (8) or (11));
 //   4. answers the measurement with exactly one command datagram, to the KRC it came from.
-//
-// What the answer carries ("Behaviour expected of a remote"):
-// - In command mode (intf.state == CMD, drives powered) and scheme JNT_IMP: the input ports,
-//   flags JNTPOS|JNTTRQ|JNTSTIFF|JNTDAMP; in scheme POSITION: cmdJntPos only, flag JNTPOS.
-//   An input that never received data is replaced by the monitor-mode mirror's value.
-// - Otherwise (monitor mode, drives off, CART_IMP or OTHER, for which this component has no input
-//   ports): monitor_mode_mirror(msr), so the KRC always sees a live, consistent remote.
-// - The KRL block carries the RemoteModeRequester's handshake (operations below).
-//
-// Errors (RunTimeError, left with recover() by the user or the task layer, never automatically:
-// a link that came back is no proof that the arm is where the controllers think it is):
-// - no valid measurement for timeout_s: "no FRI measurement for X s on host:port";
-// - an input port holding NaN/Inf in command mode: that answer is the mirror instead.
-// In RunTimeError, errorHook keeps draining, publishing and answering, with the mirror only, so
-// the KRC keeps a live remote and falls back to (or stays in) monitor mode.
-//
-// The deployment must give the activity a Timeout no longer than timeout_s; the check itself
-// runs on every wake-up. The per-cycle path allocates nothing and throws nothing.
+// What the answer carries, the errors (RunTimeError, left only by recover()) and errorHook's mirror:
+// docs/fri-1.0-wire.md, "This project's remote". The deployment must give the activity a Timeout no
+// longer than timeout_s. The per-cycle path allocates nothing and throws nothing.
 #pragma once
 
 #include "fri/fri_codec.hpp"

@@ -17,7 +17,7 @@ add_library(safedoor_lwr_sim STATIC
   lwr_sim_cycle.cpp
   lwr_sim_variants.cpp
   lwr_sim_krc.cpp
-  register.cpp)
+ )
 target_include_directories(safedoor_lwr_sim PUBLIC ${PROJECT_SOURCE_DIR}/components)
 target_link_libraries(safedoor_lwr_sim
   PUBLIC safedoor_door_scene safedoor_fri safedoor_net safedoor_kinematics safedoor_runtime mujoco::mujoco)

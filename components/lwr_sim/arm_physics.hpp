@@ -119,7 +119,15 @@ class ArmPhysics {
 
   void refresh_sample() noexcept;
   void apply_external_wrench() noexcept;
+  // The interaction wrench, step by step (external_wrench.cpp).
   void capture_external() noexcept;
+  JointVector external_joint_torque() noexcept;
+  void constraint_force_on_dofs() noexcept;
+  void keep_flange_welds() noexcept;
+  Vector6 wrench_for_torque(int site, const JointVector& tau) noexcept;
+  Vector6 in_site_frame(int site, const Vector6& w_world) const noexcept;
+  Vector6 krc_flange_wrench(const JointVector& tau_ext) noexcept;
+  Vector6 tool_wrench_truth() noexcept;
   JointVector arm_rows(const mjtNum* v) const noexcept;  // the arm dofs of an nv-vector
 
   mjModel* model_ = nullptr;

@@ -29,45 +29,84 @@ void ArmPhysics::apply_external_wrench() noexcept {
 }
 
 void ArmPhysics::capture_external() noexcept {
+  external_.joint_torque = external_joint_torque();
+  external_.flange_wrench = krc_flange_wrench(external_.joint_torque);
+  external_.tool_wrench = tool_wrench_truth();
+}
+
+// tau_ext = sum over external rows of J_row^T f_row, + the generalized force of xfrc_applied.
+JointVector ArmPhysics::external_joint_torque() noexcept {
   const mjModel* m = model_;
   mjData* d = data_;
-  const int nv = m->nv;
-
-  // tau_ext = sum over external rows of J_row^T f_row, + the generalized force of xfrc_applied.
   for (int r = 0; r < d->nefc; ++r) efc_masked_[r] = external_row(d->efc_type[r]) ? d->efc_force[r] : 0.0;
-  for (int v = 0; v < nv; ++v) qfrc_[v] = 0.0;
-  if (d->nefc > 0) mj_mulJacTVec(m, d, qfrc_.data(), efc_masked_.data());
+  constraint_force_on_dofs();
   for (int b = 1; b < m->nbody; ++b) {
     const mjtNum* x = d->xfrc_applied + 6 * b;
     if (x[0] == 0 && x[1] == 0 && x[2] == 0 && x[3] == 0 && x[4] == 0 && x[5] == 0) continue;
     mj_applyFT(m, d, x, x + 3, d->xipos + 3 * b, b, qfrc_.data());
   }
-  external_.joint_torque = arm_rows(qfrc_.data());
+  return arm_rows(qfrc_.data());
+}
 
-  // The KRC's estimate at its TCP (the flange): J^T w = tau_ext in the least-squares sense.
-  mj_jacSite(m, d, jacp_.data(), jacr_.data(), flange_site_);
+// qfrc_ = J^T efc_masked_: the generalized force of the constraint rows kept in efc_masked_.
+void ArmPhysics::constraint_force_on_dofs() noexcept {
+  for (int v = 0; v < model_->nv; ++v) qfrc_[v] = 0.0;
+  if (data_->nefc > 0) mj_mulJacTVec(model_, data_, qfrc_.data(), efc_masked_.data());
+}
+
+// The wrench w at `site`, in the world frame, for which J^T w = tau in the least-squares sense. J J^T +
+// damping is symmetric positive definite: Cholesky (LLT), no pivoting needed.
+Vector6 ArmPhysics::wrench_for_torque(int site, const JointVector& tau) noexcept {
+  const int nv = model_->nv;
+  mj_jacSite(model_, data_, jacp_.data(), jacr_.data(), site);
   Jacobian j;
   for (int i = 0; i < fri::kNumJoints; ++i)
     for (int k = 0; k < 3; ++k) {
       j(k, i) = jacp_[k * nv + dof_[i]];
       j(3 + k, i) = jacr_[k * nv + dof_[i]];
     }
-  // J J^T + damping is symmetric positive definite: Cholesky (LLT), no pivoting needed.
   constexpr double kDamping2 = 1e-12;  // (1e-6)^2: invisible unless J is singular
   const Eigen::Matrix<double, 6, 6> jjt = j * j.transpose() + kDamping2 * Eigen::Matrix<double, 6, 6>::Identity();
-  const Vector6 w_world = jjt.llt().solve(j * external_.joint_torque);
-  const Mat3 rf = Eigen::Map<const Mat3>(d->site_xmat + 9 * flange_site_);
-  external_.flange_wrench.head<3>() = rf.transpose() * w_world.head<3>();
-  external_.flange_wrench.tail<3>() = rf.transpose() * w_world.tail<3>();
+  return jjt.llt().solve(j * tau);
+}
 
-  // Truth at the tool frame E. Not from cfrc_ext: MuJoCo 2.2.2's mj_rnePostConstraint gets the
-  // weld's torque wrong (its wrench does not reproduce the weld's generalized force J^T f; 3 Nm off
-  // in the door scene). Instead, each source on its own:
-  // - the equality constraints that hold a body fixed to the flange (the grasp weld): their
-  //   generalized force on the arm, which a wrench at E reproduces exactly (J_E^T w, J_E of full
-  //   rank away from singularities: a constraint on one body is a wrench on that body);
-  // - the applied wrench, moved from the flange to E.
-  // The arm's geoms do not collide (models/lwr4plus.xml), so no contact acts on the tool.
+// A world-frame wrench in the frame of `site`.
+Vector6 ArmPhysics::in_site_frame(int site, const Vector6& w_world) const noexcept {
+  const Mat3 r = Eigen::Map<const Mat3>(data_->site_xmat + 9 * site);
+  Vector6 w;
+  w.head<3>() = r.transpose() * w_world.head<3>();
+  w.tail<3>() = r.transpose() * w_world.tail<3>();
+  return w;
+}
+
+// The KRC's estimate at its TCP (the flange): J^T w = tau_ext.
+Vector6 ArmPhysics::krc_flange_wrench(const JointVector& tau_ext) noexcept {
+  return in_site_frame(flange_site_, wrench_for_torque(flange_site_, tau_ext));
+}
+
+// Truth at the tool frame E. Not from cfrc_ext: MuJoCo 2.2.2's mj_rnePostConstraint gets the
+// weld's torque wrong (its wrench does not reproduce the weld's generalized force J^T f; 3 Nm off
+// in the door scene). Instead, each source on its own:
+// - the equality constraints that hold a body fixed to the flange (the grasp weld): their
+//   generalized force on the arm, which a wrench at E reproduces exactly (J_E^T w, J_E of full
+//   rank away from singularities: a constraint on one body is a wrench on that body);
+// - the applied wrench, moved from the flange to E.
+// The arm's geoms do not collide (models/lwr4plus.xml), so no contact acts on the tool.
+Vector6 ArmPhysics::tool_wrench_truth() noexcept {
+  keep_flange_welds();
+  constraint_force_on_dofs();
+  Vector6 w_e = wrench_for_torque(tcp_site_, arm_rows(qfrc_.data()));
+  const Vec3 p = Eigen::Map<const Vec3>(data_->site_xpos + 3 * tcp_site_);
+  const Vec3 p_flange = Eigen::Map<const Vec3>(data_->site_xpos + 3 * flange_site_);
+  w_e.head<3>() += applied_.head<3>();
+  w_e.tail<3>() += applied_.tail<3>() + (p_flange - p).cross(Vec3(applied_.head<3>()));
+  return in_site_frame(tcp_site_, w_e);
+}
+
+// efc_masked_: the force of the equality rows (connect, weld) that hold a body fixed to the flange, 0 elsewhere.
+void ArmPhysics::keep_flange_welds() noexcept {
+  const mjModel* m = model_;
+  const mjData* d = data_;
   for (int r = 0; r < d->nefc; ++r) {
     efc_masked_[r] = 0.0;
     if (d->efc_type[r] != mjCNSTR_EQUALITY) continue;
@@ -76,23 +115,6 @@ void ArmPhysics::capture_external() noexcept {
     for (int b : flange_bodies_)
       if (m->eq_obj1id[eq] == b || m->eq_obj2id[eq] == b) efc_masked_[r] = d->efc_force[r];
   }
-  for (int v = 0; v < nv; ++v) qfrc_[v] = 0.0;
-  if (d->nefc > 0) mj_mulJacTVec(m, d, qfrc_.data(), efc_masked_.data());
-  mj_jacSite(m, d, jacp_.data(), jacr_.data(), tcp_site_);
-  for (int i = 0; i < fri::kNumJoints; ++i)
-    for (int k = 0; k < 3; ++k) {
-      j(k, i) = jacp_[k * nv + dof_[i]];
-      j(3 + k, i) = jacr_[k * nv + dof_[i]];
-    }
-  const Eigen::Matrix<double, 6, 6> jjt_e = j * j.transpose() + kDamping2 * Eigen::Matrix<double, 6, 6>::Identity();
-  Vector6 w_e = jjt_e.llt().solve(j * arm_rows(qfrc_.data()));
-  const Vec3 p = Eigen::Map<const Vec3>(d->site_xpos + 3 * tcp_site_);
-  const Vec3 p_flange = Eigen::Map<const Vec3>(d->site_xpos + 3 * flange_site_);
-  w_e.head<3>() += applied_.head<3>();
-  w_e.tail<3>() += applied_.tail<3>() + (p_flange - p).cross(Vec3(applied_.head<3>()));
-  const Mat3 rt = Eigen::Map<const Mat3>(d->site_xmat + 9 * tcp_site_);
-  external_.tool_wrench.head<3>() = rt.transpose() * w_e.head<3>();
-  external_.tool_wrench.tail<3>() = rt.transpose() * w_e.tail<3>();
 }
 
 }  // namespace safedoor::sim

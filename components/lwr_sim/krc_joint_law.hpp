@@ -3,25 +3,11 @@
 //
 //   τ_c = K_j (q_d - q_m) - d_j q̇_m + τ_d + f(q_m, q̇_m)
 //
-// Reading of (5): the paper writes "+ B_j q̇_m"; a damping that dissipates energy opposes the
-// velocity, so B_j enters with a minus sign (B_j >= 0 is the damping's magnitude).
-// f is the KRC's model compensation: gravity and Coriolis/centrifugal torques (MuJoCo's
-// qfrc_bias of the arm dofs, the tool's load data included), "compensation of both gravity and
-// partially dynamics" (section 3.2): the inertial term M q̈ is not compensated.
-//
-// KUKA commands damping normalized (docs/fri-1.0-wire.md, jntDamping: 0.7 ~ critical). The emulator
-// maps it to N·m·s/rad as for a decoupled joint of inertia M_ii (the diagonal of mj_fullM):
-//   d_i = 2 D_i sqrt(K_i M_ii),   so D_i = 1 is critical damping of that joint alone.
-//
-// Two simulation matters, neither of which a KRC has (its torque loop runs at tens of kHz):
-// - The damping term is handed to MuJoCo as dof_damping, which its Euler integrator treats
-//   implicitly. Explicitly, D = 0.7 on the wrist (M_77 ≈ 2.3e-4 kg m²) is unstable at 0.5 ms
-//   already for K = 1000 Nm/rad (ω h = 1.05 > 1.04, the explicit limit for ζ = 0.7).
-// - The spring stays explicit; K_i is capped at (max_omega_h / h)² M_ii, so that ω_i h stays
-//   below max_omega_h (< 2, the explicit limit of an undamped spring). With the default 1.5 and
-//   h = 0.5 ms that is ~2000 Nm/rad on A7 and far above KUKA's 5000 Nm/rad on A1..A6.
-// The torque τ_c is saturated at the LWR4+ limits; a saturated joint gets the saturated torque
-// and no extra implicit damping (the drive has nothing left to give).
+// B_j enters with a minus sign (a damping opposes the velocity); f is gravity and Coriolis compensation
+// (MuJoCo's qfrc_bias of the arm dofs), M q̈ is not compensated. KUKA's normalized damping D_i maps to
+// d_i = 2 D_i sqrt(K_i M_ii). The damping is MuJoCo's implicit dof_damping and K_i is capped at
+// (max_omega_h / h)² M_ii, for the simulation's sake; τ_c is saturated at the LWR4+ limits. The reasons:
+// docs/krc-rules.md, "Law (5) in the emulator".
 #pragma once
 
 #include "fri/fri_types.hpp"

@@ -1,8 +1,10 @@
 // LWRSim: interface and lifecycle. The cycle is in lwr_sim_cycle.cpp.
 #include "lwr_sim/lwr_sim.hpp"
+#include "lwr_sim/register.hpp"
 
 #include "runtime/source_tree.hpp"
 #include "runtime/activity.hpp"
+#include "runtime/factory.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -283,6 +285,12 @@ void LWRSim::cleanupHook() {
   link_.reset();
   physics_.reset();
   kinematics_.reset();
+}
+
+void register_components() {
+  ComponentFactory::instance().add<LWRSim>(
+      "LWRSim", "KUKA KRC + LWR4+ emulator: MuJoCo physics, joint impedance law (5), FRI 1.0 over UDP "
+                "(components/lwr_sim)");
 }
 
 }  // namespace safedoor::sim

@@ -1,24 +1,13 @@
-// The in-process datagram link (datagram_link.hpp, link "in_process"): the ends of a lockstep loop
-// that all live in one process exchange their FRI datagrams through pre-allocated queues instead of
-// the kernel's loopback.
+// The in-process datagram link (datagram_link.hpp, link "in_process"): ends that all live in one process
+// exchange their datagrams through pre-allocated queues instead of the kernel's loopback, and behave as
+// loopback UDP does, so that no end can tell but by speed: IPv4 host:port addresses in a namespace of
+// their own, the sender's address on each datagram, a datagram to nobody or into a full queue lost, one
+// longer than kMaxDatagram truncated and received with its own length (as recv with MSG_TRUNC); the
+// receiving end's activity trigger is signalled on each arrival.
 //
-// It behaves as loopback UDP does, so that no component can tell but by speed:
-// - addresses are IPv4 host:port as for UDP, in a namespace of their own (an in-process port does
-//   not take the kernel's): bind refuses a taken address and gives a free port for 0; an end bound
-//   to 0.0.0.0 receives for any host;
-// - each datagram arrives with its sender's bound address (0.0.0.0 reads as 127.0.0.1), so a
-//   receiver can answer it and refuse foreign senders;
-// - a datagram to an address nobody has bound, or into a full queue (kQueueDepth waiting), goes out
-//   and is lost; one longer than kMaxDatagram is kept as its first kMaxDatagram bytes and received
-//   with its own length (as recv with MSG_TRUNC), which the decoders refuse;
-// - the receiving end's activity trigger is signalled on each arrival, which is how an event-driven
-//   activity (the FRI component, the fault proxy) learns of it without polling anything.
-//
-// Thread safety: the ends are registered in a process-wide table of kMaxEndpoints (bind and close
-// take a mutex, at configure and cleanup only); send and receive are lock-free (a bounded
-// multi-producer queue per end, with sequence numbers per cell) and never allocate, so several
-// lockstep deployments may run on several threads. An end's storage is never freed, only reused, so
-// a datagram sent while its receiver closes is lost, never written into freed memory.
+// bind and close take a mutex (configure and cleanup only); send and receive are lock-free and never
+// allocate, so several lockstep deployments may run on several threads. The whole contract:
+// docs/architecture.md, "The datagram links".
 #pragma once
 
 #include "net/datagram_link.hpp"

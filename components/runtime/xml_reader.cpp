@@ -305,7 +305,7 @@ class Reader {
   }
 
   void read_activity(const XMLElement* e, ComponentSpec& c) {
-    std::string type = attr(e, "type");
+    const std::string type = attr(e, "type");
     ActivitySpec& a = c.activity;
     c.has_activity = true;
     c.activity_where = loc(e);
@@ -321,49 +321,64 @@ class Reader {
     bool period_given = false;
     for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
       if (is(f, "description")) continue;
-      std::string field = attr(f, "name"), text;
-      if (field == "Period" || field == "Timeout") {
-        if (!simple_of(f, {"double", "float"}, field.c_str(), text)) continue;
-        double d = 0;
-        if (Result r = detail::parse_double(text, d); !r) {
-          problem(f, r.message);
-          continue;
-        }
-        if (field == "Period") {
-          period_given = true;
-          if (d < 0 || d > 10.0 || (a.kind == ActivityKind::Periodic && d <= 0))
-            problem(f, "period " + text + " s is out of range (0, 10]");
-          a.period_s = d;
-          if (type == "Activity" && d > 0) a.kind = ActivityKind::Periodic;
-        } else {
-          if (d < 0 || d > 3600) problem(f, "timeout " + text + " s is out of range [0, 3600]");
-          a.timeout_s = d;
-        }
-      } else if (field == "Priority" || field == "CpuAffinity") {
-        int64_t n = 0;
-        if (!int_value(f, field.c_str(), n)) continue;
-        if (field == "Priority") {
-          if (n < 0 || n > 99) problem(f, "priority " + std::to_string(n) + " is out of range [0, 99]");
-          a.priority = static_cast<int>(n);
-        } else {
-          if (n < -1 || n > 1023) problem(f, "CPU " + std::to_string(n) + " is out of range [-1, 1023]");
-          a.cpu = static_cast<int>(n);
-        }
-      } else if (field == "Scheduler") {
-        if (!simple_of(f, united(kCpfIntTypes, {"string"}), "a scheduler", text)) continue;
-        if (text == "ORO_SCHED_RT" || text == "1") a.scheduler = "ORO_SCHED_RT";
-        else if (text == "ORO_SCHED_OTHER" || text == "0") a.scheduler = "ORO_SCHED_OTHER";
-        else problem(f, "unknown scheduler '" + text + "' (ORO_SCHED_RT or ORO_SCHED_OTHER)");
-      } else if (field == "Master") {
-        if (!simple_of(f, {"string"}, "the master's instance name", text)) continue;
-        a.master = text;
-      } else {
-        problem(f, "unknown activity field '" + field + "' (Period, Priority, Scheduler, CpuAffinity, Master, Timeout)");
-      }
+      const std::string field = attr(f, "name");
+      if (field == "Period" || field == "Timeout") read_activity_time(f, field, type, a, period_given);
+      else if (field == "Priority" || field == "CpuAffinity") read_activity_int(f, field, a);
+      else if (field == "Scheduler") read_scheduler(f, a);
+      else if (field == "Master") read_master(f, a);
+      else problem(f, "unknown activity field '" + field + "' (Period, Priority, Scheduler, CpuAffinity, Master, Timeout)");
     }
     if (a.kind == ActivityKind::Periodic && !period_given) problem(e, "a periodic activity needs a Period");
     if (a.kind == ActivityKind::Slave && a.master.empty()) problem(e, "a SlaveActivity needs a Master");
     if (a.kind != ActivityKind::Slave && !a.master.empty()) problem(e, "only a SlaveActivity has a Master");
+  }
+
+  // Period (an "Activity" with a period is periodic) or Timeout, in seconds.
+  void read_activity_time(const XMLElement* f, const std::string& field, const std::string& type, ActivitySpec& a,
+                          bool& period_given) {
+    std::string text;
+    if (!simple_of(f, {"double", "float"}, field.c_str(), text)) return;
+    double d = 0;
+    if (Result r = detail::parse_double(text, d); !r) {
+      problem(f, r.message);
+      return;
+    }
+    if (field == "Period") {
+      period_given = true;
+      if (d < 0 || d > 10.0 || (a.kind == ActivityKind::Periodic && d <= 0))
+        problem(f, "period " + text + " s is out of range (0, 10]");
+      a.period_s = d;
+      if (type == "Activity" && d > 0) a.kind = ActivityKind::Periodic;
+    } else {
+      if (d < 0 || d > 3600) problem(f, "timeout " + text + " s is out of range [0, 3600]");
+      a.timeout_s = d;
+    }
+  }
+
+  // Priority or CpuAffinity.
+  void read_activity_int(const XMLElement* f, const std::string& field, ActivitySpec& a) {
+    int64_t n = 0;
+    if (!int_value(f, field.c_str(), n)) return;
+    if (field == "Priority") {
+      if (n < 0 || n > 99) problem(f, "priority " + std::to_string(n) + " is out of range [0, 99]");
+      a.priority = static_cast<int>(n);
+    } else {
+      if (n < -1 || n > 1023) problem(f, "CPU " + std::to_string(n) + " is out of range [-1, 1023]");
+      a.cpu = static_cast<int>(n);
+    }
+  }
+
+  void read_scheduler(const XMLElement* f, ActivitySpec& a) {
+    std::string text;
+    if (!simple_of(f, united(kCpfIntTypes, {"string"}), "a scheduler", text)) return;
+    if (text == "ORO_SCHED_RT" || text == "1") a.scheduler = "ORO_SCHED_RT";
+    else if (text == "ORO_SCHED_OTHER" || text == "0") a.scheduler = "ORO_SCHED_OTHER";
+    else problem(f, "unknown scheduler '" + text + "' (ORO_SCHED_RT or ORO_SCHED_OTHER)");
+  }
+
+  void read_master(const XMLElement* f, ActivitySpec& a) {
+    std::string text;
+    if (simple_of(f, {"string"}, "the master's instance name", text)) a.master = text;
   }
 
   void read_properties(const XMLElement* e, ComponentSpec& c) {

@@ -1,5 +1,5 @@
 # safedoor_video: SceneRecorder, the component that records the scene's configuration during a run.
-add_library(safedoor_video STATIC scene_recorder.cpp register.cpp)
+add_library(safedoor_video STATIC scene_recorder.cpp)
 target_include_directories(safedoor_video PUBLIC ${PROJECT_SOURCE_DIR}/components)
 target_link_libraries(safedoor_video PUBLIC safedoor_runtime safedoor_lwr_sim)
 

@@ -1,4 +1,6 @@
 #include "video/scene_recorder.hpp"
+#include "video/register.hpp"
+#include "runtime/factory.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -64,6 +66,12 @@ void SceneRecorder::stopHook() {
 void SceneRecorder::cleanupHook() {
   rows_.clear();
   rows_.shrink_to_fit();
+}
+
+void register_components() {
+  ComponentFactory::instance().add<SceneRecorder>(
+      "SceneRecorder", "records LWRSim's sceneState at its period, for a video rendered after the run "
+                       "(components/video)");
 }
 
 }  // namespace safedoor::video
