@@ -1,7 +1,6 @@
 // The KRC's statistics of the FRI link over its last 100 packets (friComm.h's tFriIntfState fields,
 // computed by LinkQualityMonitor: docs/krc-rules.md, "Link statistics"). One record, carried as one
-// from the monitor into the measurement's interface state, the emulator's and the remote's status and
-// the diagnostics record; its field names are the wire's. Plain C++ (the wire layer needs no runtime):
+// wherever the statistics go; its field names are the wire's. Plain C++ (the wire layer needs no runtime):
 // fri_status.hpp makes it a record (runtime/record.hpp) from the same list.
 #pragma once
 

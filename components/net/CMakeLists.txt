@@ -1,5 +1,5 @@
-# safedoor_net: datagram links, as the FRI component, the emulator and the fault proxy use them: a UDP socket
-# (the kernel) or an in-process queue (lockstep runs with every end in one process), chosen by name.
+# safedoor_net: datagram links, a UDP socket (the kernel) or an in-process queue (lockstep runs with every
+# end in one process), chosen by name.
 add_library(safedoor_net STATIC
   udp_socket.cpp
   datagram_link.cpp

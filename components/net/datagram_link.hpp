@@ -1,13 +1,11 @@
-// One end of a datagram link, as the FRI component, the emulator and the fault proxy use it: bind to
-// host:port, send a datagram to an address, take the waiting ones with their senders' addresses.
-// Two implementations, chosen by each component's `link` property (so by the deployment file):
+// One end of a datagram link: bind to host:port, send a datagram to an address, take the waiting ones
+// with their senders' addresses. Two implementations, chosen by name (a component's `link` property):
 //   "udp"         a UdpSocket (udp_socket.hpp): the kernel, across processes and hosts; the default,
 //                 and the only choice for a real KRC;
 //   "in_process"  an InProcessLink (in_process_link.hpp): the same bytes, with the same addresses,
-//                 through a pre-allocated queue in this process, for lockstep runs of the whole loop
-//                 in one process (deployment/door_sim.xml). No socket, no system call.
-// Either way the bytes are the FRI codec's and the receiver refuses what its decoder refuses: the
-// link carries datagrams, it neither encodes nor checks them.
+//                 through a pre-allocated queue in this process, for lockstep runs whose ends all
+//                 live in one process. No socket, no system call.
+// The link carries datagrams: it neither encodes nor checks them.
 //
 // bind() (configure time) may throw std::runtime_error naming host:port; every other call is for the
 // per-cycle path and never blocks, allocates or throws.

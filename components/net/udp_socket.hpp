@@ -1,8 +1,6 @@
-// A non-blocking IPv4 UDP socket for the FRI link, used by both ends, the FRI component (remote)
-// and the emulator (KRC), and by the fault proxy between them (all through datagram_link.hpp).
-// FRI is one datagram per millisecond each way (docs/fri-1.0-wire.md, "General"), so the per-cycle
-// calls never block, never allocate and never throw; only bind() and UdpAddress::resolve(), called
-// at configure time, may throw.
+// A non-blocking IPv4 UDP socket, the "udp" implementation of a datagram link (datagram_link.hpp).
+// Made for links of one datagram per cycle each way, so the per-cycle calls never block, never
+// allocate and never throw; only bind() and UdpAddress::resolve(), called at configure time, may throw.
 #pragma once
 
 #include <netinet/in.h>

@@ -78,7 +78,7 @@ void Activity::step(int64_t now_ns, bool timed_out) noexcept {
   component_.update(cycle);
   double dt = static_cast<double>(monotonic_ns() - t0) * 1e-9;
   // In lockstep simulated time waits for every cycle, so none is late: no overrun is counted, and what a run
-  // reports (Diagnostics' level among it) does not depend on the machine's load. The cycle times are kept.
+  // reports (a supervisor's findings among it) does not depend on the machine's load. The cycle times are kept.
   record(dt, false);
 }
 

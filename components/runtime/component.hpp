@@ -74,7 +74,7 @@ class Component {
   void set_activity(Activity* a) { activity_ = a; }
   Activity* activity() const { return activity_; }
   // Every component of the deployment, this one included, in declaration order: one list held by the
-  // deployment, so that a supervisor such as Diagnostics can read their state and cycle statistics
+  // deployment, so that a supervisor can read their state and cycle statistics
   // (both thread-safe). Empty outside a deployment.
   const std::vector<const Component*>& peers() const { return peers_ ? *peers_ : no_peers_; }
   // File descriptors whose readability should wake an event-driven activity (for example a UDP socket).
@@ -112,7 +112,7 @@ class Component {
     add_port(port);
     port.mark_event_port();
   }
-  // `add_operation("bound_port", &FRIComponent::bound_port, this, "the UDP port bound")`; `args` names and
+  // `add_operation("reset", &Counter::reset, this, "set the count back")`; `args` names and
   // describes each parameter of the method, in order.
   template <typename Method, typename Self>
   void add_operation(const std::string& name, Method method, Self* self, const std::string& description,

@@ -9,8 +9,7 @@ struct Cycle {
   double time_s = 0.0;
   // Time since the previous cycle, seconds: a periodic activity's scheduled step (its period; a
   // multiple of it after skipped deadlines), an event-driven one's time since its last wake-up (0 on
-  // the first cycle after a start), a slave's what its master says (FRIComponent: the KRC's sequence
-  // steps times its sample time).
+  // the first cycle after a start), a slave's what its master says.
   double period_s = 0.0;
   // An event-driven activity woke by its timeout, not by data.
   bool timed_out = false;

@@ -23,7 +23,7 @@ class ComponentFactory {
     return add(type, description, [](const std::string& n) { return std::make_unique<T>(n); });
   }
 
-  // A module of types registered only when a deployment Imports it (test equipment: the fault proxy);
+  // A module of types registered only when a deployment Imports it (test equipment, say);
   // `types` names what `register_types` adds. Offering a module twice keeps the first.
   void offer_module(const std::string& name, std::vector<std::string> types, std::function<void()> register_types);
   // Registers an offered module's types (the first time); false for a module not offered.
