@@ -106,52 +106,68 @@ std::string geom_name(const mjModel* m, int g) {
   return std::string("geom ") + std::to_string(g) + " of " + (b ? b : "?");
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   double seconds = 20.0;
-  const char* env_root = std::getenv("SAFEDOOR_SOURCE_DIR");
-  std::string root = env_root && *env_root ? env_root : SAFEDOOR_SOURCE_DIR;
+  std::string root;
   std::string json;
   bool variants = true;
+};
+
+Options parse_options(int argc, char** argv) {
+  Options o;
+  const char* env_root = std::getenv("SAFEDOOR_SOURCE_DIR");
+  o.root = env_root && *env_root ? env_root : SAFEDOOR_SOURCE_DIR;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
-    else if (a == "--root" && i + 1 < argc) root = argv[++i];
-    else if (a == "--json" && i + 1 < argc) json = argv[++i];
-    else if (a == "--no-variants") variants = false;
-    else { std::fprintf(stderr, "usage: bench_bare_mujoco [--seconds S] [--root DIR] [--no-variants] [--json FILE]\n"); return 2; }
+    if (a == "--seconds" && i + 1 < argc) o.seconds = std::atof(argv[++i]);
+    else if (a == "--root" && i + 1 < argc) o.root = argv[++i];
+    else if (a == "--json" && i + 1 < argc) o.json = argv[++i];
+    else if (a == "--no-variants") o.variants = false;
+    else {
+      std::fprintf(stderr, "usage: bench_bare_mujoco [--seconds S] [--root DIR] [--no-variants] [--json FILE]\n");
+      std::exit(2);
+    }
   }
-  // The model as the emulator builds it (ArmPhysics, with LWRSim's defaults: SceneConfig's, the door scene's
-  // defaults being the task's default scene), copied out to be stepped bare.
-  const auto as_emulated = [&](bool every_pair) {
-    sim::SceneConfig config;
-    config.scene = "door";
-    config.models_dir = root + "/models";
-    config.door.every_pair = every_pair;
-    const sim::ArmPhysics physics(config);
-    return mj_copyModel(nullptr, physics.model());
-  };
-  mjModel* m = as_emulated(false);
-  // The scene before it listed the pairs that can touch: the old floor.
-  mjModel* old = variants ? as_emulated(true) : nullptr;
+  return o;
+}
 
-  // The model as the emulator builds it, then with one setting changed at a time (in memory), and the
-  // old scene. The runs are interleaved, three rounds, and each keeps its fastest: the machine's other
-  // load drifts, so comparing runs made minutes apart would measure the drift.
-  struct Variant { const char* name; std::function<void(mjModel*)> apply; const mjModel* from = nullptr; };
+// The model as the emulator builds it (ArmPhysics, with LWRSim's defaults: SceneConfig's, the door scene's
+// defaults being the task's default scene), copied out to be stepped bare; with every_pair, the scene before
+// it listed the pairs that can touch (the old floor).
+mjModel* as_emulated(const std::string& root, bool every_pair) {
+  sim::SceneConfig config;
+  config.scene = "door";
+  config.models_dir = root + "/models";
+  config.door.every_pair = every_pair;
+  const sim::ArmPhysics physics(config);
+  return mj_copyModel(nullptr, physics.model());
+}
+
+// The model as the emulator builds it, then with one setting changed at a time (in memory), and the old scene.
+struct Variant {
+  const char* name;
+  std::function<void(mjModel*)> apply;
+  const mjModel* from = nullptr;
+};
+
+std::vector<Variant> variants_of(const mjModel* old) {
   std::vector<Variant> list = {{"as the emulator builds it", [](mjModel*) {}}};
-  if (variants) {
-    list.insert(list.end(), {
-        {"every pair tested (the scene before 15)", [](mjModel*) {}, old},
-        {"solver PGS", [](mjModel* v) { v->opt.solver = mjSOL_PGS; }},
-        {"solver CG", [](mjModel* v) { v->opt.solver = mjSOL_CG; }},
-        {"elliptic friction cones", [](mjModel* v) { v->opt.cone = mjCONE_ELLIPTIC; }},
-        {"no joint frictionloss rows", [&](mjModel* v) {
-           for (int i = 0; i < 7; ++i) v->dof_frictionloss[v->jnt_dofadr[mj_name2id(v, mjOBJ_JOINT, sim::kArmJoints[i])]] = 0;
-         }},
-    });
-  }
+  if (!old) return list;
+  list.insert(list.end(), {
+      {"every pair tested (the scene before 15)", [](mjModel*) {}, old},
+      {"solver PGS", [](mjModel* v) { v->opt.solver = mjSOL_PGS; }},
+      {"solver CG", [](mjModel* v) { v->opt.solver = mjSOL_CG; }},
+      {"elliptic friction cones", [](mjModel* v) { v->opt.cone = mjCONE_ELLIPTIC; }},
+      {"no joint frictionloss rows", [&](mjModel* v) {
+         for (int i = 0; i < 7; ++i) v->dof_frictionloss[v->jnt_dofadr[mj_name2id(v, mjOBJ_JOINT, sim::kArmJoints[i])]] = 0;
+       }},
+  });
+  return list;
+}
+
+// The runs are interleaved, three rounds, and each keeps its fastest: the machine's other load drifts, so
+// comparing runs made minutes apart would measure the drift.
+std::vector<Run> best_of_three(const mjModel* m, const std::vector<Variant>& list, double seconds) {
   std::vector<mjModel*> models;
   std::vector<Run> best(list.size());
   for (const Variant& var : list) {
@@ -164,8 +180,10 @@ int main(int argc, char** argv) {
       if (round == 0 || r.wall_s < best[i].wall_s) best[i] = r;
     }
   for (mjModel* v : models) mj_deleteModel(v);
-  if (old) mj_deleteModel(old);
-  const Run& base = best[0];
+  return best;
+}
+
+void print_base(const mjModel* m, const Run& base, double seconds) {
   const double us_per_step = base.wall_s / base.steps * 1e6;
   std::printf("bare MuJoCo %d.%d.%d, door scene (nq %d, nv %d, ngeom %d), %.1f s simulated in %.0f steps of %.1f ms\n",
               mj_version() / 100, mj_version() / 10 % 10, mj_version() % 10, m->nq, m->nv, m->ngeom, seconds,
@@ -177,8 +195,11 @@ int main(int argc, char** argv) {
               base.ncon, base.nefc, base.iterations,
               m->opt.solver == mjSOL_NEWTON ? "Newton" : m->opt.solver == mjSOL_CG ? "CG" : "PGS",
               m->opt.cone == mjCONE_PYRAMIDAL ? "pyramidal" : "elliptic", m->opt.iterations, m->opt.tolerance);
+}
 
-  // Where the time goes: a profiled run with MuJoCo's stage timers (the timer calls add a little).
+// Where the time goes: a profiled run with MuJoCo's stage timers (the timer calls add a little). Returns the
+// stages as JSON members.
+std::string print_profile(const mjModel* m, double seconds) {
   const Run profiled = run(m, seconds, true);
   std::printf("  stage timers (us per step):");
   std::string stage_json;
@@ -193,9 +214,14 @@ int main(int argc, char** argv) {
   for (auto& [pair, n] : profiled.pairs)
     std::printf(" %s/%s %.2f;", geom_name(m, pair.first).c_str(), geom_name(m, pair.second).c_str(), n / profiled.steps);
   std::printf("\n");
+  return stage_json;
+}
 
+// The variants against the first run; returns them as JSON array elements.
+std::string print_variants(const std::vector<Variant>& list, const std::vector<Run>& best) {
+  const double us_per_step = best[0].wall_s / best[0].steps * 1e6;
   std::string variant_json;
-  if (variants) std::printf("  model variants (in memory), us per step:\n");
+  if (list.size() > 1) std::printf("  model variants (in memory), us per step:\n");
   for (std::size_t i = 1; i < list.size(); ++i) {
     const Run& r = best[i];
     const double us = r.wall_s / r.steps * 1e6;
@@ -205,15 +231,33 @@ int main(int argc, char** argv) {
                     "\", \"us_per_step\": " + std::to_string(us) + ", \"door_deg\": " + std::to_string(r.door_deg) +
                     ", \"iterations\": " + std::to_string(r.iterations) + "}";
   }
-  if (!json.empty()) {
-    std::ofstream f(json);
-    f << "{\"seconds\": " << seconds << ", \"steps\": " << base.steps << ", \"wall_s\": " << base.wall_s
-      << ", \"us_per_step\": " << us_per_step << ", \"rtf\": " << seconds / base.wall_s
-      << ", \"cpu_s\": " << base.cpu_s
-      << ", \"ncon\": " << base.ncon << ", \"nefc\": " << base.nefc << ", \"iterations\": " << base.iterations
-      << ", \"door_deg\": " << base.door_deg << ", \"warnings\": " << base.warnings
-      << ",\n \"stages_us\": {" << stage_json << "},\n \"variants\": [" << variant_json << "]}\n";
-  }
+  return variant_json;
+}
+
+void write_json(const std::string& path, double seconds, const Run& base, const std::string& stage_json,
+                const std::string& variant_json) {
+  std::ofstream f(path);
+  f << "{\"seconds\": " << seconds << ", \"steps\": " << base.steps << ", \"wall_s\": " << base.wall_s
+    << ", \"us_per_step\": " << base.wall_s / base.steps * 1e6 << ", \"rtf\": " << seconds / base.wall_s
+    << ", \"cpu_s\": " << base.cpu_s
+    << ", \"ncon\": " << base.ncon << ", \"nefc\": " << base.nefc << ", \"iterations\": " << base.iterations
+    << ", \"door_deg\": " << base.door_deg << ", \"warnings\": " << base.warnings
+    << ",\n \"stages_us\": {" << stage_json << "},\n \"variants\": [" << variant_json << "]}\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse_options(argc, argv);
+  mjModel* m = as_emulated(o.root, false);
+  mjModel* old = o.variants ? as_emulated(o.root, true) : nullptr;
+  const std::vector<Variant> list = variants_of(old);
+  const std::vector<Run> best = best_of_three(m, list, o.seconds);
+  if (old) mj_deleteModel(old);
+  print_base(m, best[0], o.seconds);
+  const std::string stage_json = print_profile(m, o.seconds);
+  const std::string variant_json = print_variants(list, best);
+  if (!o.json.empty()) write_json(o.json, o.seconds, best[0], stage_json, variant_json);
   mj_deleteModel(m);
   return 0;
 }

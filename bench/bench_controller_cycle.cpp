@@ -57,43 +57,57 @@ double median_us(int n, F fn) {
   std::exit(1);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The command line.
+struct Options {
   long cycles = 100000;
-  const char* env_root = std::getenv("SAFEDOOR_SOURCE_DIR");
-  std::string root = env_root && *env_root ? env_root : SAFEDOOR_SOURCE_DIR;
+  std::string root;
   std::string json;
+};
+
+Options parse_options(int argc, char** argv) {
+  Options o;
+  const char* env_root = std::getenv("SAFEDOOR_SOURCE_DIR");
+  o.root = env_root && *env_root ? env_root : SAFEDOOR_SOURCE_DIR;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--cycles" && i + 1 < argc) cycles = std::atol(argv[++i]);
-    else if (a == "--root" && i + 1 < argc) root = argv[++i];
-    else if (a == "--json" && i + 1 < argc) json = argv[++i];
+    if (a == "--cycles" && i + 1 < argc) o.cycles = std::atol(argv[++i]);
+    else if (a == "--root" && i + 1 < argc) o.root = argv[++i];
+    else if (a == "--json" && i + 1 < argc) o.json = argv[++i];
     else die("usage: bench_controller_cycle [--cycles N] [--root DIR] [--json FILE]");
   }
-  if (cycles < 10) die("--cycles must be at least 10");
+  if (o.cycles < 10) die("--cycles must be at least 10");
+  return o;
+}
+
+// lwr_controller.xml, started, with the components the bench drives and times.
+struct Controller {
+  std::unique_ptr<Deployment> deployment;
+  fri::FRIComponent* fri = nullptr;
+  Component* tg = nullptr;
+  Component* ci = nullptr;
+};
+
+Controller load_controller(const std::string& root) {
   setenv("SAFEDOOR_SOURCE_DIR", root.c_str(), 1);  // CartesianImpedance's default urdf_path
   register_all_components();
-
-  std::unique_ptr<Deployment> d;
+  Controller c;
   try {
-    d = Deployment::load(root + "/deployment/lwr_controller.xml", {{"FRI.local_port", "0"}}, RunMode::Lockstep);
+    c.deployment = Deployment::load(root + "/deployment/lwr_controller.xml", {{"FRI.local_port", "0"}},
+                                    RunMode::Lockstep);
   } catch (const DeploymentError& e) {
     die(e.what());
   }
-  if (Result r = d->apply_auto(); !r.ok) die(r.message);
-  auto* fri_c = dynamic_cast<fri::FRIComponent*>(d->find("FRI"));
-  Component* tg = d->find("TrajectoryGenerator");
-  Component* ci = d->find("CartesianImpedance");
-  if (!fri_c || !tg || !ci) die("lwr_controller.xml lacks FRI, TrajectoryGenerator or CartesianImpedance");
-  Activity* act = fri_c->activity();
-  const int fri_fd = fri_c->event_fds().at(0);
+  if (Result r = c.deployment->apply_auto(); !r.ok) die(r.message);
+  c.fri = dynamic_cast<fri::FRIComponent*>(c.deployment->find("FRI"));
+  c.tg = c.deployment->find("TrajectoryGenerator");
+  c.ci = c.deployment->find("CartesianImpedance");
+  if (!c.fri || !c.tg || !c.ci) die("lwr_controller.xml lacks FRI, TrajectoryGenerator or CartesianImpedance");
+  return c;
+}
 
-  // The KRC: a moving arm in command mode, JNT_IMP, 1000 poses along a joint-space sine, with its
-  // flange frame and Jacobian from the URDF, as the emulator sends them.
-  net::UdpSocket krc;
-  krc.bind("127.0.0.1", 0);
-  const net::UdpAddress to = net::UdpAddress::resolve("127.0.0.1", fri_c->bound_port());
+// The KRC's measurements: a moving arm in command mode, JNT_IMP, 1000 poses along a joint-space sine,
+// with its flange frame and Jacobian from the URDF, as the emulator sends them.
+std::vector<fri::FriMeasurement> moving_arm(const std::string& root) {
   kinematics::LwrKinematics kin(root + "/models/lwr4plus.urdf", "flange");
   fri::FriMeasurement msr;
   msr.intf.state = fri::FriState::Command;
@@ -114,29 +128,44 @@ int main(int argc, char** argv) {
     s.gravity = kin.gravity_torque(s.msr_jnt_pos);
     s.est_ext_tcp_ft << 0.0, 0.0, -3.0, 0.0, 0.0, 0.0;
   }
+  return samples;
+}
 
-  // The task layer's command, written every 10 cycles outside the timed part (the host may allocate).
+// The task layer's command, written every 10 cycles outside the timed part (the host may allocate).
+HostMatrix task_command() {
   control::CartesianCommand c;
   c.stiffness << 4000, 4000, 4000, 200, 200, 200;
   c.damping << 80, 80, 80, 5, 5, 5;
   c.velocity[2] = 0.01;
-  const HostMatrix command = HostCodec<control::CartesianCommand>::to_host(c);
+  return HostCodec<control::CartesianCommand>::to_host(c);
+}
 
-  // The counter sees allocations at all (under AddressSanitizer, which owns malloc, it cannot).
-  if (heap::kAvailable && !heap::self_check()) die("the heap counter does not work");
-  long allocations = 0;
-
-  const long warmup = std::min(1000L, cycles / 10);
+// What the timed cycles gave: their times (sorted), the heap allocations in them, the answers checked.
+struct Loop {
+  long warmup = 0, total = 0;
   std::vector<double> t_us;
-  t_us.reserve(static_cast<std::size_t>(cycles));
+  long allocations = 0, right_answers = 0, commanding = 0;
+  fri::FriCommand last_answer;
+};
+
+// The bench as the KRC: one measurement sent, awaited, the FRI activity's cycle timed, its answer checked.
+Loop run_cycles(Controller& c, std::vector<fri::FriMeasurement>& samples, long cycles) {
+  net::UdpSocket krc;
+  krc.bind("127.0.0.1", 0);
+  const net::UdpAddress to = net::UdpAddress::resolve("127.0.0.1", c.fri->bound_port());
+  const HostMatrix command = task_command();
+  Activity* act = c.fri->activity();
+  const int fri_fd = c.fri->event_fds().at(0);
+  Loop l;
+  l.warmup = std::min(1000L, cycles / 10);
+  l.total = l.warmup + cycles;
+  l.t_us.reserve(static_cast<std::size_t>(cycles));
   fri::MeasurementBytes tx{};
   std::array<std::uint8_t, 2048> rx{};
-  fri::FriCommand answer;
-  long right_answers = 0, commanding = 0;
   int64_t sim_ns = 0;
-  for (long i = 0; i < warmup + cycles; ++i) {
+  for (long i = 0; i < l.total; ++i, sim_ns += 1000000) {
     if (i % 10 == 0)
-      if (Result r = tg->port("command")->host_write(command); !r) die(r.message);
+      if (Result r = c.tg->port("command")->host_write(command); !r) die(r.message);
     fri::FriMeasurement& m = samples[static_cast<std::size_t>(i) % samples.size()];
     m.send_seq_count = static_cast<std::uint16_t>(i + 1);
     m.intf.timestamp = static_cast<double>(sim_ns) * 1e-9;
@@ -144,63 +173,83 @@ int main(int argc, char** argv) {
     if (!krc.send_to(to, tx)) die("send failed");
     pollfd p{fri_fd, POLLIN, 0};
     if (::poll(&p, 1, 1000) != 1) die("the measurement did not arrive");
-
     heap::begin();
     const double t0 = now_us();
     act->step(sim_ns);
     const double t1 = now_us();
-    allocations += heap::end();
-
-    if (i >= warmup) t_us.push_back(t1 - t0);
+    l.allocations += heap::end();
+    if (i >= l.warmup) l.t_us.push_back(t1 - t0);
     net::UdpAddress from;
     pollfd a{krc.fd(), POLLIN, 0};
     if (::poll(&a, 1, 1000) != 1) die("no answer");
     const ssize_t n = krc.receive(rx, from);
+    fri::FriCommand& answer = l.last_answer;
     if (n > 0 && fri::decode_command(rx.data(), static_cast<std::size_t>(n), answer) == fri::DecodeStatus::Ok &&
         answer.refl_seq_count == m.send_seq_count) {
-      ++right_answers;
-      if (answer.cmd_flags & fri::kFlagJntTrq) ++commanding;
+      ++l.right_answers;
+      if (answer.cmd_flags & fri::kFlagJntTrq) ++l.commanding;
     }
-    sim_ns += 1000000;
   }
+  std::sort(l.t_us.begin(), l.t_us.end());
+  return l;
+}
 
-  // The codec alone, and the slaves' own means (their activities time them).
+// The codec alone, and the slaves' own means (their activities time them).
+struct Parts {
+  double decode_us = 0, encode_us = 0, tg_us = 0, ci_us = 0;
+};
+
+Parts time_parts(const Controller& c, const fri::FriMeasurement& sample, const fri::FriCommand& answer) {
   fri::FriMeasurement out;
+  fri::MeasurementBytes tx{};
   fri::CommandBytes cmd_bytes{};
-  fri::encode_measurement(samples[0], tx);
-  const double decode_us = median_us(20000, [&] { fri::decode_measurement(tx.data(), tx.size(), out); });
-  const double encode_us = median_us(20000, [&] { fri::encode_command(answer, cmd_bytes); });
-  const double tg_us = tg->activity()->stats().mean_s * 1e6;
-  const double ci_us = ci->activity()->stats().mean_s * 1e6;
+  fri::encode_measurement(sample, tx);
+  Parts parts;
+  parts.decode_us = median_us(20000, [&] { fri::decode_measurement(tx.data(), tx.size(), out); });
+  parts.encode_us = median_us(20000, [&] { fri::encode_command(answer, cmd_bytes); });
+  parts.tg_us = c.tg->activity()->stats().mean_s * 1e6;
+  parts.ci_us = c.ci->activity()->stats().mean_s * 1e6;
+  return parts;
+}
 
-  std::sort(t_us.begin(), t_us.end());
-  const double med = percentile(t_us, 0.5), p99 = percentile(t_us, 0.99), p999 = percentile(t_us, 0.999);
-  const double mx = t_us.back();
-  const long total = warmup + cycles;
+void report(const Options& o, const Loop& l, const Parts& parts) {
+  const double med = percentile(l.t_us, 0.5), p99 = percentile(l.t_us, 0.99), p999 = percentile(l.t_us, 0.999);
+  const double mx = l.t_us.back();
   std::printf("controller cycle: FRIComponent + slaves TrajectoryGenerator, CartesianImpedance "
               "(deployment/lwr_controller.xml), measurements over loopback UDP\n");
   std::printf("  cycles timed        %ld (after %ld warm-up), answered correctly %ld of %ld, commanding %ld\n",
-              cycles, warmup, right_answers, total, commanding);
+              o.cycles, l.warmup, l.right_answers, l.total, l.commanding);
   std::printf("  cycle time          median %.2f us  p99 %.2f us  p99.9 %.2f us  max %.2f us"
               "   (targets: median <= 5, p99.9 <= 25)\n", med, p99, p999, mx);
   std::printf("  parts (median/mean) decode %.2f us, TrajectoryGenerator %.2f us, CartesianImpedance %.2f us, "
-              "encode %.2f us; the rest (recv, send, publish, ports) %.2f us\n",
-              decode_us, tg_us, ci_us, encode_us, med - decode_us - tg_us - ci_us - encode_us);
-  std::printf("  heap allocations    %ld in %ld cycles (%.3f per cycle)%s\n", allocations, total,
-              static_cast<double>(allocations) / total, heap::kAvailable ? "" : " (not counted: AddressSanitizer)");
-  if (!json.empty()) {
-    if (FILE* f = std::fopen(json.c_str(), "w")) {
-      std::fprintf(f,
-                   "{\"cycles\": %ld, \"median_us\": %.3f, \"p99_us\": %.3f, \"p999_us\": %.3f, \"max_us\": %.3f,\n"
-                   " \"decode_us\": %.3f, \"encode_us\": %.3f, \"trajectory_generator_us\": %.3f,\n"
-                   " \"cartesian_impedance_us\": %.3f, \"allocations\": %ld,\n"
-                   " \"right_answers\": %ld, \"commanding\": %ld, \"total_cycles\": %ld}\n",
-                   cycles, med, p99, p999, mx, decode_us, encode_us, tg_us, ci_us, allocations, right_answers,
-                   commanding, total);
-      std::fclose(f);
-    }
+              "encode %.2f us; the rest (recv, send, publish, ports) %.2f us\n", parts.decode_us, parts.tg_us,
+              parts.ci_us, parts.encode_us, med - parts.decode_us - parts.tg_us - parts.ci_us - parts.encode_us);
+  std::printf("  heap allocations    %ld in %ld cycles (%.3f per cycle)%s\n", l.allocations, l.total,
+              static_cast<double>(l.allocations) / l.total, heap::kAvailable ? "" : " (not counted: AddressSanitizer)");
+  if (o.json.empty()) return;
+  if (FILE* f = std::fopen(o.json.c_str(), "w")) {
+    std::fprintf(f,
+                 "{\"cycles\": %ld, \"median_us\": %.3f, \"p99_us\": %.3f, \"p999_us\": %.3f, \"max_us\": %.3f,\n"
+                 " \"decode_us\": %.3f, \"encode_us\": %.3f, \"trajectory_generator_us\": %.3f,\n"
+                 " \"cartesian_impedance_us\": %.3f, \"allocations\": %ld,\n"
+                 " \"right_answers\": %ld, \"commanding\": %ld, \"total_cycles\": %ld}\n",
+                 o.cycles, med, p99, p999, mx, parts.decode_us, parts.encode_us, parts.tg_us, parts.ci_us,
+                 l.allocations, l.right_answers, l.commanding, l.total);
+    std::fclose(f);
   }
-  d->stop();
-  d->cleanup();
-  return right_answers == total ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse_options(argc, argv);
+  Controller c = load_controller(o.root);
+  std::vector<fri::FriMeasurement> samples = moving_arm(o.root);
+  // The counter sees allocations at all (under AddressSanitizer, which owns malloc, it cannot).
+  if (heap::kAvailable && !heap::self_check()) die("the heap counter does not work");
+  const Loop l = run_cycles(c, samples, o.cycles);
+  report(o, l, time_parts(c, samples[0], l.last_answer));
+  c.deployment->stop();
+  c.deployment->cleanup();
+  return l.right_answers == l.total ? 0 : 1;
 }

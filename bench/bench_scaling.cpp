@@ -191,33 +191,42 @@ std::string json_array(const std::vector<T>& v) {
   return s + "]";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   long cycles = 20000;
   std::string json;
   std::vector<int> load_sizes = {100, 250, 500, 1000, 2500, 5000, 10000, 20000};
+};
+
+Options parse_options(int argc, char** argv) {
+  Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--cycles" && i + 1 < argc) cycles = std::atol(argv[++i]);
-    else if (a == "--json" && i + 1 < argc) json = argv[++i];
+    if (a == "--cycles" && i + 1 < argc) o.cycles = std::atol(argv[++i]);
+    else if (a == "--json" && i + 1 < argc) o.json = argv[++i];
     else if (a == "--load-sizes" && i + 1 < argc) {
-      load_sizes.clear();
+      o.load_sizes.clear();
       std::stringstream list(argv[++i]);
       for (std::string item; std::getline(list, item, ',');)
-        if (std::atoi(item.c_str()) > 0) load_sizes.push_back(std::atoi(item.c_str()));
+        if (std::atoi(item.c_str()) > 0) o.load_sizes.push_back(std::atoi(item.c_str()));
     } else {
       std::fprintf(stderr, "usage: bench_scaling [--cycles N] [--load-sizes N,N,...] [--json FILE]\n");
-      return 2;
+      std::exit(2);
     }
   }
-  if (cycles < 1) cycles = 1;
-  samples::register_components();
+  if (o.cycles < 1) o.cycles = 1;
+  return o;
+}
+
+// ns per cycle of each size in kSizes: the chain, the fan-out and the port alone.
+struct Cases {
+  std::vector<double> chain, fan, port;
+};
+
+// Every case is built first, then timed in 5 interleaved rounds, each keeping its fastest: the
+// machine's other load drifts, and cases timed minutes apart would measure the drift.
+Cases time_cases(long cycles) {
   auto conn = [](int i) { return "s" + std::to_string(i); };
   auto none = [](int) { return std::string(); };
-
-  // Every case is built first, then timed in 5 interleaved rounds, each keeping its fastest: the
-  // machine's other load drifts, and cases timed minutes apart would measure the drift.
   std::vector<std::unique_ptr<Deployment>> chains, fans;
   std::vector<std::unique_ptr<FanOutPort>> ports;
   for (int n : kSizes) {
@@ -229,64 +238,97 @@ int main(int argc, char** argv) {
     ports.push_back(std::make_unique<FanOutPort>(n));
   }
   const std::size_t k = kSizes.size();
-  std::vector<double> chain(k, 1e300), fan(k, 1e300), port(k, 1e300);
+  Cases c{std::vector<double>(k, 1e300), std::vector<double>(k, 1e300), std::vector<double>(k, 1e300)};
   for (int round = 0; round < 5; ++round)
     for (std::size_t i = 0; i < k; ++i) {
-      chain[i] = std::min(chain[i], ns_per_cycle(*chains[i], cycles));
-      fan[i] = std::min(fan[i], ns_per_cycle(*fans[i], cycles));
-      port[i] = std::min(port[i], ports[i]->ns_per_write(cycles * 10));
+      c.chain[i] = std::min(c.chain[i], ns_per_cycle(*chains[i], cycles));
+      c.fan[i] = std::min(c.fan[i], ns_per_cycle(*fans[i], cycles));
+      c.port[i] = std::min(c.port[i], ports[i]->ns_per_write(cycles * 10));
     }
+  return c;
+}
+
+// Linearity of the chain: the cost per component at 64 against that at 1 (1.0 for a straight line through 0).
+double chain_growth(const Cases& c) { return c.chain.back() / kSizes.back() / c.chain.front(); }
+
+void print_cases(const Cases& c, long cycles) {
   std::printf("runtime scaling, lockstep, %ld cycles of 1 ms per case (best of 5 interleaved rounds)\n", cycles);
   std::printf("  %4s %14s %16s %16s %10s\n", "N", "chain ns/cycle", "ns/component", "fan-out ns/cycle", "write ns");
-  for (std::size_t i = 0; i < k; ++i)
-    std::printf("  %4d %14.0f %16.1f %16.0f %10.1f\n", kSizes[i], chain[i], chain[i] / kSizes[i], fan[i], port[i]);
-  const auto [ca, cb] = fit(kSizes, chain);
-  const auto [fa, fb] = fit(kSizes, fan);
-  const auto [pa, pb] = fit(kSizes, port);
-  // Linearity: the cost per component at 64 against that at 1 (1.0 for a straight line through 0).
-  const double growth = chain.back() / kSizes.back() / chain.front();
+  for (std::size_t i = 0; i < kSizes.size(); ++i)
+    std::printf("  %4d %14.0f %16.1f %16.0f %10.1f\n", kSizes[i], c.chain[i], c.chain[i] / kSizes[i], c.fan[i],
+                c.port[i]);
+  const auto [ca, cb] = fit(kSizes, c.chain);
+  const auto [fa, fb] = fit(kSizes, c.fan);
+  const auto [pa, pb] = fit(kSizes, c.port);
   std::printf("  per component-cycle     %.1f ns (chain fit: %.0f ns + %.1f ns x N; per component %.0f ns at N = 1, "
-              "%.0f ns at N = 64: x %.2f)\n", cb, ca, cb, chain.front(), chain.back() / kSizes.back(), growth);
+              "%.0f ns at N = 64: x %.2f)\n", cb, ca, cb, c.chain.front(), c.chain.back() / kSizes.back(),
+              chain_growth(c));
   std::printf("  per connection (fan-out) %.1f ns per reader added (write into its channel + its read); "
               "64 components cost %.0f ns + %.1f ns x readers\n", fb, fa, fb);
   std::printf("  per connection-write    %.1f ns (OutputPort<double>::write: %.1f ns + %.1f ns x connections)\n",
               pb, pa, pb);
+}
 
+// The load figures of each N, a column each.
+struct Loads {
+  std::vector<double> load_s, setup_s, cycle_us, rss_mb;
+  // Linearity: the load time and memory per component at the largest N against those at the smallest.
+  double load_growth = 0, rss_growth = 0;
+};
+
+Loads measure_loads(const std::vector<int>& sizes) {
   std::printf("loading N periodic Counters (Deployment::load, then apply_auto: configure and start), each N in a "
               "fresh process\n");
   std::printf("  %6s %10s %12s %18s %12s %14s %14s\n", "N", "load s", "load us/comp", "configure+start s",
               "cycle us", "resident MB", "KB/component");
-  std::vector<double> load_s, setup_s, cycle_us, rss_mb;
-  for (int n : load_sizes) {
+  Loads l;
+  for (int n : sizes) {
     const LoadFigures f = measure_load(n);
-    load_s.push_back(f.load_s);
-    setup_s.push_back(f.configure_start_s);
-    cycle_us.push_back(f.cycle_us);
-    rss_mb.push_back(f.resident_mb);
+    l.load_s.push_back(f.load_s);
+    l.setup_s.push_back(f.configure_start_s);
+    l.cycle_us.push_back(f.cycle_us);
+    l.rss_mb.push_back(f.resident_mb);
     std::printf("  %6d %10.3f %12.1f %18.3f %12.1f %14.1f %14.2f\n", n, f.load_s, f.load_s * 1e6 / n,
                 f.configure_start_s, f.cycle_us, f.resident_mb, f.resident_mb * 1024.0 / n);
     std::fflush(stdout);
   }
-  // Linearity: the load time and memory per component at the largest N against those at the smallest.
-  const double load_growth = (load_s.back() / load_sizes.back()) / (load_s.front() / load_sizes.front());
-  const double rss_growth = (rss_mb.back() / load_sizes.back()) / (rss_mb.front() / load_sizes.front());
-  const auto [la, lb] = fit(load_sizes, load_s);
-  const auto [ra, rb] = fit(load_sizes, rss_mb);
+  l.load_growth = (l.load_s.back() / sizes.back()) / (l.load_s.front() / sizes.front());
+  l.rss_growth = (l.rss_mb.back() / sizes.back()) / (l.rss_mb.front() / sizes.front());
+  const auto [la, lb] = fit(sizes, l.load_s);
+  const auto [ra, rb] = fit(sizes, l.rss_mb);
   std::printf("  load fit: %.3f s + %.1f us x N; resident memory fit: %.1f MB + %.2f KB x N\n", la, lb * 1e6, ra,
               rb * 1024.0);
-  std::printf("  per component from N = %d to %d: load time x %.2f, resident memory x %.2f\n", load_sizes.front(),
-              load_sizes.back(), load_growth, rss_growth);
-  if (!json.empty()) {
-    std::ofstream f(json);
-    f << "{\"cycles\": " << cycles << ", \"sizes\": [1, 2, 4, 8, 16, 32, 64],\n \"chain_ns\": " << json_array(chain)
-      << ",\n \"fanout_ns\": " << json_array(fan) << ",\n \"write_ns\": " << json_array(port)
-      << ",\n \"chain_fit\": [" << ca << ", " << cb << "], \"fanout_fit\": [" << fa << ", " << fb
-      << "], \"write_fit\": [" << pa << ", " << pb << "], \"chain_growth\": " << growth
-      << ",\n \"load_sizes\": " << json_array(load_sizes) << ", \"load_s\": " << json_array(load_s)
-      << ",\n \"configure_start_s\": " << json_array(setup_s) << ", \"load_cycle_us\": " << json_array(cycle_us)
-      << ",\n \"resident_mb\": " << json_array(rss_mb) << ", \"load_growth\": " << load_growth
-      << ", \"resident_growth\": " << rss_growth << ",\n \"load_fit\": [" << la << ", " << lb
-      << "], \"resident_fit\": [" << ra << ", " << rb << "]}\n";
-  }
+  std::printf("  per component from N = %d to %d: load time x %.2f, resident memory x %.2f\n", sizes.front(),
+              sizes.back(), l.load_growth, l.rss_growth);
+  return l;
+}
+
+void write_json(const Options& o, const Cases& c, const Loads& l) {
+  const auto [ca, cb] = fit(kSizes, c.chain);
+  const auto [fa, fb] = fit(kSizes, c.fan);
+  const auto [pa, pb] = fit(kSizes, c.port);
+  const auto [la, lb] = fit(o.load_sizes, l.load_s);
+  const auto [ra, rb] = fit(o.load_sizes, l.rss_mb);
+  std::ofstream f(o.json);
+  f << "{\"cycles\": " << o.cycles << ", \"sizes\": [1, 2, 4, 8, 16, 32, 64],\n \"chain_ns\": " << json_array(c.chain)
+    << ",\n \"fanout_ns\": " << json_array(c.fan) << ",\n \"write_ns\": " << json_array(c.port)
+    << ",\n \"chain_fit\": [" << ca << ", " << cb << "], \"fanout_fit\": [" << fa << ", " << fb
+    << "], \"write_fit\": [" << pa << ", " << pb << "], \"chain_growth\": " << chain_growth(c)
+    << ",\n \"load_sizes\": " << json_array(o.load_sizes) << ", \"load_s\": " << json_array(l.load_s)
+    << ",\n \"configure_start_s\": " << json_array(l.setup_s) << ", \"load_cycle_us\": " << json_array(l.cycle_us)
+    << ",\n \"resident_mb\": " << json_array(l.rss_mb) << ", \"load_growth\": " << l.load_growth
+    << ", \"resident_growth\": " << l.rss_growth << ",\n \"load_fit\": [" << la << ", " << lb
+    << "], \"resident_fit\": [" << ra << ", " << rb << "]}\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse_options(argc, argv);
+  samples::register_components();
+  const Cases cases = time_cases(o.cycles);
+  print_cases(cases, o.cycles);
+  const Loads loads = measure_loads(o.load_sizes);
+  if (!o.json.empty()) write_json(o, cases, loads);
   return 0;
 }
