@@ -10,6 +10,8 @@
 #include "lwr_sim/arm_physics.hpp"
 #include "lwr_sim/door_scene.hpp"
 #include "runtime/activity.hpp"
+#include "runtime/source_tree.hpp"
+#include "bench_options.hpp"
 
 #include <mujoco/mujoco.h>
 #include <time.h>
@@ -115,18 +117,15 @@ struct Options {
 
 Options parse_options(int argc, char** argv) {
   Options o;
-  const char* env_root = std::getenv("SAFEDOOR_SOURCE_DIR");
-  o.root = env_root && *env_root ? env_root : SAFEDOOR_SOURCE_DIR;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--seconds" && i + 1 < argc) o.seconds = std::atof(argv[++i]);
-    else if (a == "--root" && i + 1 < argc) o.root = argv[++i];
-    else if (a == "--json" && i + 1 < argc) o.json = argv[++i];
-    else if (a == "--no-variants") o.variants = false;
-    else {
-      std::fprintf(stderr, "usage: bench_bare_mujoco [--seconds S] [--root DIR] [--no-variants] [--json FILE]\n");
-      std::exit(2);
-    }
+  o.root = source_path("");
+  const bool ok = bench::parse_options(argc, argv,
+                                       {{"--seconds", [&](const char* v) { o.seconds = std::atof(v); }},
+                                        {"--root", [&](const char* v) { o.root = v; }},
+                                        {"--json", [&](const char* v) { o.json = v; }}},
+                                       {{"--no-variants", [&] { o.variants = false; }}});
+  if (!ok) {
+    std::fprintf(stderr, "usage: bench_bare_mujoco [--seconds S] [--root DIR] [--no-variants] [--json FILE]\n");
+    std::exit(2);
   }
   return o;
 }

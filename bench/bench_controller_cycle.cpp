@@ -16,6 +16,8 @@
 #include "register_all.hpp"
 #include "runtime/activity.hpp"
 #include "runtime/deployment.hpp"
+#include "runtime/source_tree.hpp"
+#include "bench_options.hpp"
 
 #include <poll.h>
 
@@ -66,15 +68,11 @@ struct Options {
 
 Options parse_options(int argc, char** argv) {
   Options o;
-  const char* env_root = std::getenv("SAFEDOOR_SOURCE_DIR");
-  o.root = env_root && *env_root ? env_root : SAFEDOOR_SOURCE_DIR;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--cycles" && i + 1 < argc) o.cycles = std::atol(argv[++i]);
-    else if (a == "--root" && i + 1 < argc) o.root = argv[++i];
-    else if (a == "--json" && i + 1 < argc) o.json = argv[++i];
-    else die("usage: bench_controller_cycle [--cycles N] [--root DIR] [--json FILE]");
-  }
+  o.root = source_path("");
+  if (!bench::parse_options(argc, argv, {{"--cycles", [&](const char* v) { o.cycles = std::atol(v); }},
+                                         {"--root", [&](const char* v) { o.root = v; }},
+                                         {"--json", [&](const char* v) { o.json = v; }}}))
+    die("usage: bench_controller_cycle [--cycles N] [--root DIR] [--json FILE]");
   if (o.cycles < 10) die("--cycles must be at least 10");
   return o;
 }

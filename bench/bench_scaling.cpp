@@ -15,6 +15,7 @@
 #include "runtime/deployment.hpp"
 #include "runtime/port.hpp"
 #include "samples/register.hpp"
+#include "bench_options.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -199,19 +200,17 @@ struct Options {
 
 Options parse_options(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--cycles" && i + 1 < argc) o.cycles = std::atol(argv[++i]);
-    else if (a == "--json" && i + 1 < argc) o.json = argv[++i];
-    else if (a == "--load-sizes" && i + 1 < argc) {
-      o.load_sizes.clear();
-      std::stringstream list(argv[++i]);
-      for (std::string item; std::getline(list, item, ',');)
-        if (std::atoi(item.c_str()) > 0) o.load_sizes.push_back(std::atoi(item.c_str()));
-    } else {
-      std::fprintf(stderr, "usage: bench_scaling [--cycles N] [--load-sizes N,N,...] [--json FILE]\n");
-      std::exit(2);
-    }
+  const auto sizes = [&](const char* v) {
+    o.load_sizes.clear();
+    std::stringstream list(v);
+    for (std::string item; std::getline(list, item, ',');)
+      if (std::atoi(item.c_str()) > 0) o.load_sizes.push_back(std::atoi(item.c_str()));
+  };
+  if (!bench::parse_options(argc, argv, {{"--cycles", [&](const char* v) { o.cycles = std::atol(v); }},
+                                         {"--json", [&](const char* v) { o.json = v; }},
+                                         {"--load-sizes", sizes}})) {
+    std::fprintf(stderr, "usage: bench_scaling [--cycles N] [--load-sizes N,N,...] [--json FILE]\n");
+    std::exit(2);
   }
   if (o.cycles < 1) o.cycles = 1;
   return o;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "controllers/trajectory_generator.hpp"
 #include "runtime/activity.hpp"
 #include "runtime/component.hpp"
 
@@ -84,5 +85,35 @@ inline Eigen::Isometry3d urdf_tool() {
 }
 
 inline std::string urdf_path() { return std::string(SAFEDOOR_SOURCE_DIR) + "/models/lwr4plus.urdf"; }
+
+// A 6-vector with `value` at index i, zero elsewhere.
+inline Vector6 axis6(int i, double value) {
+  Vector6 v = Vector6::Zero();
+  v[i] = value;
+  return v;
+}
+
+// A command along E's z only: velocity v_z, stiffness k and damping b there (the paper's command of (15)).
+inline CartesianCommand along_z(double v_z, double k, double b, const Eigen::Isometry3d& tool = urdf_tool()) {
+  CartesianCommand c;
+  c.velocity = axis6(2, v_z);
+  c.stiffness = axis6(2, k);
+  c.damping = axis6(2, b);
+  c.tool = tool;
+  return c;
+}
+
+// A trajectory generator with its measured flange fed and its setpoint tapped, stepped every 1 ms.
+struct GeneratorRig {
+  Probe probe;
+  TrajectoryGenerator tg{"TG"};
+  Feed<Eigen::Isometry3d> flange{probe, tg, "msrCartPos"};
+  Tap<ImpedanceSetpoint> setpoint{probe, tg, "setpoint"};
+  Clock clock{tg};
+
+  void send(const CartesianCommand& c) {
+    ASSERT_EQ(tg.port("command")->host_write(HostCodec<CartesianCommand>::to_host(c)).message, "");
+  }
+};
 
 }  // namespace safedoor::control::test

@@ -16,34 +16,15 @@ using Eigen::Vector3d;
 
 namespace {
 
-Vector6 axis6(int i, double value) {
-  Vector6 v = Vector6::Zero();
-  v[i] = value;
-  return v;
-}
-
 CartesianCommand bounded_pull(double v_z, double f_limit_z) {
-  CartesianCommand c;
-  c.velocity = axis6(2, v_z);
-  c.stiffness = axis6(2, 1000.0);
-  c.damping = axis6(2, 160.0);
-  c.tool = urdf_tool();
+  CartesianCommand c = along_z(v_z, 1000.0, 160.0);
   c.force_limit = axis6(2, f_limit_z);
   c.force_brake = axis6(2, 10.0);
   return c;
 }
 
-struct Rig {
-  Probe probe;
-  TrajectoryGenerator tg{"TG"};
-  Feed<Isometry3d> flange{probe, tg, "msrCartPos"};
+struct Rig : GeneratorRig {
   Feed<Vector6> wrench{probe, tg, "estExtTcpFT"};
-  Tap<ImpedanceSetpoint> setpoint{probe, tg, "setpoint"};
-  Clock clock{tg};
-
-  void send(const CartesianCommand& c) {
-    ASSERT_EQ(tg.port("command")->host_write(HostCodec<CartesianCommand>::to_host(c)).message, "");
-  }
   // One cycle with the flange at identity and the tool exerting f_z along E's z (the KRC's estimate at the
   // flange is the wrench on the robot: minus that, moved to W).
   const ImpedanceSetpoint& step(double f_z) {

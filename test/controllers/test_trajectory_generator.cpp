@@ -14,21 +14,8 @@ using Eigen::Vector3d;
 
 namespace {
 
-Vector6 axis6(int i, double value) {
-  Vector6 v = Vector6::Zero();
-  v[i] = value;
-  return v;
-}
-
 // The paper's command of (15): motion, stiffness and damping along z only.
-CartesianCommand pull(double v_z, const Isometry3d& tool = urdf_tool()) {
-  CartesianCommand c;
-  c.velocity = axis6(2, v_z);
-  c.stiffness = axis6(2, 4000.0);
-  c.damping = axis6(2, 80.0);
-  c.tool = tool;
-  return c;
-}
+CartesianCommand pull(double v_z, const Isometry3d& tool = urdf_tool()) { return along_z(v_z, 4000.0, 80.0, tool); }
 
 Isometry3d some_flange() {
   Isometry3d w = Isometry3d::Identity();
@@ -37,17 +24,8 @@ Isometry3d some_flange() {
   return w;
 }
 
-struct Rig {
-  Probe probe;
-  TrajectoryGenerator tg{"TG"};
-  Feed<Isometry3d> flange{probe, tg, "msrCartPos"};
-  Tap<ImpedanceSetpoint> setpoint{probe, tg, "setpoint"};
+struct Rig : GeneratorRig {
   Tap<bool> tripped{probe, tg, "watchdogTripped"};
-  Clock clock{tg};
-
-  void send(const CartesianCommand& c) {
-    ASSERT_EQ(tg.port("command")->host_write(HostCodec<CartesianCommand>::to_host(c)).message, "");
-  }
   // One 1 ms cycle with the flange at `w`.
   const ImpedanceSetpoint& step(const Isometry3d& w) {
     flange.write(w);
