@@ -15,6 +15,12 @@
 
 namespace safedoor::control::test {
 
+// What every controller test reads: `using namespace safedoor::control::test;` brings these too.
+using namespace safedoor;
+using namespace safedoor::control;
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
 // Owner of the test's own ports (ports need an owner for their names).
 struct Probe : Component {
   Probe() : Component("test") {}

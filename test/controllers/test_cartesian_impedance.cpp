@@ -9,11 +9,7 @@
 #include "kinematics/lwr_kinematics.hpp"
 #include "runtime/factory.hpp"
 
-using namespace safedoor;
-using namespace safedoor::control;
-using namespace safedoor::control::test;
-using Eigen::Isometry3d;
-using Eigen::Vector3d;
+using namespace safedoor::control::test;  // with safedoor, safedoor::control and Eigen's Isometry3d, Vector3d
 
 namespace {
 

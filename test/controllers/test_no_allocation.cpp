@@ -13,9 +13,7 @@
 #include "kinematics/lwr_kinematics.hpp"
 
 
-using namespace safedoor;
-using namespace safedoor::control;
-using namespace safedoor::control::test;
+using namespace safedoor::control::test;  // with safedoor, safedoor::control and Eigen's Isometry3d, Vector3d
 
 TEST(NoAllocation, ControllerCyclesDoNotAllocate) {
   SAFEDOOR_REQUIRE_HEAP_COUNTER();

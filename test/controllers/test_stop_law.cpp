@@ -8,11 +8,7 @@
 #include "controllers/trajectory_generator.hpp"
 #include "harness.hpp"
 
-using namespace safedoor;
-using namespace safedoor::control;
-using namespace safedoor::control::test;
-using Eigen::Isometry3d;
-using Eigen::Vector3d;
+using namespace safedoor::control::test;  // with safedoor, safedoor::control and Eigen's Isometry3d, Vector3d
 
 namespace {
 

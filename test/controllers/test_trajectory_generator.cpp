@@ -6,11 +6,7 @@
 #include "controllers/impedance_law.hpp"
 #include "harness.hpp"
 
-using namespace safedoor;
-using namespace safedoor::control;
-using namespace safedoor::control::test;
-using Eigen::Isometry3d;
-using Eigen::Vector3d;
+using namespace safedoor::control::test;  // with safedoor, safedoor::control and Eigen's Isometry3d, Vector3d
 
 namespace {
 
@@ -31,6 +27,13 @@ struct Rig : GeneratorRig {
     flange.write(w);
     clock.step();
     return setpoint.get();
+  }
+  // `cycles` cycles with the flange at `w`, `c` sent at the task period (every 10 cycles, the first included).
+  void run_at_task_period(const CartesianCommand& c, const Isometry3d& w, int cycles) {
+    for (int cycle = 0; cycle < cycles; ++cycle) {
+      if (cycle % 10 == 0) send(c);
+      step(w);
+    }
   }
 };
 
@@ -59,10 +62,7 @@ TEST(TrajectoryGenerator, ConstantVelocityForOneSecondMovesDAlongEsZ) {
   configure_and_start(r.tg);
   const Isometry3d w = some_flange();
   const Isometry3d e0 = w * urdf_tool();
-  for (int cycle = 0; cycle < 1000; ++cycle) {
-    if (cycle % 10 == 0) r.send(pull(0.04));  // the task period
-    r.step(w);
-  }
+  r.run_at_task_period(pull(0.04), w, 1000);
   const Isometry3d d = r.setpoint.last.desired;
   const Vector3d moved = d.translation() - e0.translation();
   EXPECT_NEAR((moved - 0.04 * e0.linear().col(2)).norm(), 0.0, 1e-12);  // 0.04 m/s for 1 s, (8)
@@ -77,10 +77,7 @@ TEST(TrajectoryGenerator, AngularVelocityTurnsDAboutEsAxis) {
   c.velocity = axis6(5, 0.5);
   c.stiffness = Vector6::Constant(100.0);  // stiff everywhere, so nothing is followed
   const Isometry3d w = some_flange();
-  for (int cycle = 0; cycle < 1000; ++cycle) {
-    if (cycle % 10 == 0) r.send(c);
-    r.step(w);
-  }
+  r.run_at_task_period(c, w, 1000);
   const Isometry3d e0 = w * urdf_tool();
   const Vector6 s = spring_in_tool(e0, r.setpoint.last.desired);
   EXPECT_NEAR((s - axis6(5, 0.5)).norm(), 0.0, 1e-9);
@@ -172,10 +169,7 @@ TEST(TrajectoryGenerator, ANewToolReBasesDSoTheFlangeTargetStays) {
   const Isometry3d w = some_flange();
   CartesianCommand stiff = pull(0.04);
   stiff.stiffness = Vector6::Constant(1000.0);
-  for (int cycle = 0; cycle < 20; ++cycle) {
-    if (cycle % 10 == 0) r.send(stiff);
-    r.step(w);
-  }
+  r.run_at_task_period(stiff, w, 20);
   const Isometry3d flange_target = r.setpoint.last.desired * urdf_tool().inverse();
   stiff.velocity.setZero();
   stiff.tool = Isometry3d::Identity();
