@@ -97,21 +97,25 @@ bool finite_f32(const std::uint8_t* p) noexcept { return (get_u32(p) & kExponent
 template <typename T>
 struct Wire;
 
-template <>
-struct Wire<std::uint16_t> {
-  static constexpr std::size_t kSize = 2;
-  static void put(std::uint8_t* p, std::uint16_t v) noexcept { put_u16(p, v); }
-  static void get(const std::uint8_t* p, std::uint16_t& v) noexcept { v = get_u16(p); }
+// Unsigned integers as themselves, little-endian: u16 and u32.
+template <typename U>
+struct UnsignedWire {
+  static_assert(sizeof(U) == 2 || sizeof(U) == 4, "the wire has u16 and u32 fields");
+  static constexpr std::size_t kSize = sizeof(U);
+  static void put(std::uint8_t* p, U v) noexcept {
+    if constexpr (sizeof(U) == 2) put_u16(p, v);
+    else put_u32(p, v);
+  }
+  static void get(const std::uint8_t* p, U& v) noexcept {
+    if constexpr (sizeof(U) == 2) v = get_u16(p);
+    else v = get_u32(p);
+  }
   static bool finite(const std::uint8_t*) noexcept { return true; }
 };
-
 template <>
-struct Wire<std::uint32_t> {
-  static constexpr std::size_t kSize = 4;
-  static void put(std::uint8_t* p, std::uint32_t v) noexcept { put_u32(p, v); }
-  static void get(const std::uint8_t* p, std::uint32_t& v) noexcept { v = get_u32(p); }
-  static bool finite(const std::uint8_t*) noexcept { return true; }
-};
+struct Wire<std::uint16_t> : UnsignedWire<std::uint16_t> {};
+template <>
+struct Wire<std::uint32_t> : UnsignedWire<std::uint32_t> {};
 
 // SI doubles travel as float32: rounded (and saturated to +-inf) on the way out, widened on the way in.
 template <>
@@ -237,9 +241,6 @@ constexpr bool tiles(const Span (&s)[N], std::size_t total) {
 static_assert(tiles(kMeasurementSpans, kMeasurementSize), "measurement fields must tile its 916 bytes");
 static_assert(tiles(kCommandSpans, kCommandSize), "command fields must tile its 376 bytes");
 
-#define SAFEDOOR_WIRE_PUT(offset, member) WireOf<void, decltype(msg.member)>::put(p + (offset), msg.member);
-#define SAFEDOOR_WIRE_GET(offset, member) WireOf<void, decltype(msg.member)>::get(p + (offset), msg.member);
-#define SAFEDOOR_WIRE_FINITE(offset, member) finite = finite && WireOf<void, decltype(msg.member)>::finite(p + (offset));
 
 void put_header(std::uint8_t* p, std::size_t size, std::uint16_t id) noexcept {
   put_u16(p + off::kPacketSize, static_cast<std::uint16_t>(size));
@@ -251,6 +252,52 @@ DecodeStatus check_frame(const std::uint8_t* p, std::size_t size, std::size_t ex
   if (p == nullptr || size != expected) return DecodeStatus::WrongSize;
   if (get_u16(p + off::kPacketSize) != expected) return DecodeStatus::WrongPacketSize;
   if (get_u16(p + off::kDatagramId) != id) return DecodeStatus::WrongDatagramId;
+  return DecodeStatus::Ok;
+}
+
+// A datagram's whole layout from its one field list: its size and id, and every field put, got and
+// checked for finite values (the same list both ways, mjxmacro style).
+template <typename Msg>
+struct Datagram;
+
+#define SAFEDOOR_WIRE_PUT(offset, member) WireOf<void, decltype(msg.member)>::put(p + (offset), msg.member);
+#define SAFEDOOR_WIRE_GET(offset, member) WireOf<void, decltype(msg.member)>::get(p + (offset), msg.member);
+#define SAFEDOOR_WIRE_FINITE(offset, member) \
+  finite = finite && WireOf<void, decltype(std::declval<Msg>().member)>::finite(p + (offset));
+#define SAFEDOOR_DATAGRAM(Message, FIELDS, size, id)                                               \
+  template <>                                                                                      \
+  struct Datagram<Message> {                                                                       \
+    using Msg = Message;                                                                           \
+    static constexpr std::size_t kSize = size;                                                     \
+    static constexpr std::uint16_t kId = id;                                                       \
+    static void put(const Msg& msg, std::uint8_t* p) noexcept { FIELDS(SAFEDOOR_WIRE_PUT) }        \
+    static void get(const std::uint8_t* p, Msg& msg) noexcept { FIELDS(SAFEDOOR_WIRE_GET) }        \
+    static bool finite(const std::uint8_t* p) noexcept {                                           \
+      bool finite = true;                                                                          \
+      FIELDS(SAFEDOOR_WIRE_FINITE)                                                                 \
+      return finite;                                                                               \
+    }                                                                                              \
+  };
+SAFEDOOR_DATAGRAM(FriMeasurement, SAFEDOOR_FRI_MEASUREMENT_WIRE, kMeasurementSize, kMeasurementDatagramId)
+SAFEDOOR_DATAGRAM(FriCommand, SAFEDOOR_FRI_COMMAND_WIRE, kCommandSize, kCommandDatagramId)
+#undef SAFEDOOR_DATAGRAM
+#undef SAFEDOOR_WIRE_FINITE
+#undef SAFEDOOR_WIRE_GET
+#undef SAFEDOOR_WIRE_PUT
+
+template <typename Msg>
+void encode(const Msg& msg, std::uint8_t* p) noexcept {
+  put_header(p, Datagram<Msg>::kSize, Datagram<Msg>::kId);
+  Datagram<Msg>::put(msg, p);
+}
+
+// Every float is checked before any field is read: a refused datagram leaves msg as it was.
+template <typename Msg>
+DecodeStatus decode(const std::uint8_t* p, std::size_t size, Msg& msg) noexcept {
+  const DecodeStatus framing = check_frame(p, size, Datagram<Msg>::kSize, Datagram<Msg>::kId);
+  if (framing != DecodeStatus::Ok) return framing;
+  if (!Datagram<Msg>::finite(p)) return DecodeStatus::NonFiniteValue;
+  Datagram<Msg>::get(p, msg);
   return DecodeStatus::Ok;
 }
 
@@ -266,36 +313,16 @@ const char* to_string(DecodeStatus status) noexcept {
   return "unknown decode status";
 }
 
-void encode_measurement(const FriMeasurement& msg, MeasurementBytes& out) noexcept {
-  std::uint8_t* p = out.data();
-  put_header(p, kMeasurementSize, kMeasurementDatagramId);
-  SAFEDOOR_FRI_MEASUREMENT_WIRE(SAFEDOOR_WIRE_PUT)
-}
+void encode_measurement(const FriMeasurement& msg, MeasurementBytes& out) noexcept { encode(msg, out.data()); }
 
 DecodeStatus decode_measurement(const std::uint8_t* p, std::size_t size, FriMeasurement& msg) noexcept {
-  const DecodeStatus framing = check_frame(p, size, kMeasurementSize, kMeasurementDatagramId);
-  if (framing != DecodeStatus::Ok) return framing;
-  bool finite = true;
-  SAFEDOOR_FRI_MEASUREMENT_WIRE(SAFEDOOR_WIRE_FINITE)
-  if (!finite) return DecodeStatus::NonFiniteValue;  // before any field is read: msg stays as it was
-  SAFEDOOR_FRI_MEASUREMENT_WIRE(SAFEDOOR_WIRE_GET)
-  return DecodeStatus::Ok;
+  return decode(p, size, msg);
 }
 
-void encode_command(const FriCommand& msg, CommandBytes& out) noexcept {
-  std::uint8_t* p = out.data();
-  put_header(p, kCommandSize, kCommandDatagramId);
-  SAFEDOOR_FRI_COMMAND_WIRE(SAFEDOOR_WIRE_PUT)
-}
+void encode_command(const FriCommand& msg, CommandBytes& out) noexcept { encode(msg, out.data()); }
 
 DecodeStatus decode_command(const std::uint8_t* p, std::size_t size, FriCommand& msg) noexcept {
-  const DecodeStatus framing = check_frame(p, size, kCommandSize, kCommandDatagramId);
-  if (framing != DecodeStatus::Ok) return framing;
-  bool finite = true;
-  SAFEDOOR_FRI_COMMAND_WIRE(SAFEDOOR_WIRE_FINITE)
-  if (!finite) return DecodeStatus::NonFiniteValue;
-  SAFEDOOR_FRI_COMMAND_WIRE(SAFEDOOR_WIRE_GET)
-  return DecodeStatus::Ok;
+  return decode(p, size, msg);
 }
 
 // --- SequenceTracker ----------------------------------------------------------------------
