@@ -84,17 +84,75 @@ const FloatField<FriCommand> kCommandFloats[] = {
      [](FriCommand& c, int k) -> double& { return c.cart_damping(kProjectOfWire[k]); }},
 };
 
+// Every float of `table` in `msg` set to its code, written on the wire at its offset, checked in `msg`, or
+// checked on the wire.
+template <typename T, std::size_t N>
+void set_floats(T& msg, const FloatField<T> (&table)[N]) {
+  for (const auto& f : table)
+    for (int k = 0; k < f.count; ++k) f.at(msg, k) = code_at(f.offset + 4 * k);
+}
+template <typename T, std::size_t N>
+void write_floats(WireWriter& w, const FloatField<T> (&table)[N]) {
+  for (const auto& f : table)
+    for (int k = 0; k < f.count; ++k) w.f32(f.offset + 4 * k, code_at(f.offset + 4 * k));
+}
+template <typename T, std::size_t N>
+void expect_floats(T& msg, const FloatField<T> (&table)[N]) {
+  for (const auto& f : table)
+    for (int k = 0; k < f.count; ++k) EXPECT_EQ(f.at(msg, k), code_at(f.offset + 4 * k)) << f.name << "[" << k << "]";
+}
+template <typename T, std::size_t N>
+void expect_wire_floats(WireReader& r, const FloatField<T> (&table)[N]) {
+  for (const auto& f : table)
+    for (int k = 0; k < f.count; ++k)
+      EXPECT_EQ(r.f32(f.offset + 4 * k), code_at(f.offset + 4 * k)) << f.name << "[" << k << "]";
+}
+
+// The KRL block (offsets 8-137, both datagrams): realData[i] holds its code, intData[i] = int_at(i), and
+// boolData the bits given; set in a struct, written on the wire, checked in a struct or on the wire.
+using IntAt = int (*)(int i);
+void set_krl(KrlData& krl, IntAt int_at, std::uint16_t bools) {
+  for (int i = 0; i < 16; ++i) {
+    krl.real_data[i] = code_at(8 + 4 * i);
+    krl.int_data[i] = int_at(i);
+  }
+  krl.bool_data = bools;
+}
+void write_krl(WireWriter& w, IntAt int_at, std::uint16_t bools) {
+  for (int i = 0; i < 16; ++i) {
+    w.f32(8 + 4 * i, code_at(8 + 4 * i));
+    w.i32(72 + 4 * i, int_at(i));
+  }
+  w.u16(136, bools);
+}
+void expect_krl(const KrlData& krl, IntAt int_at, std::uint16_t bools) {
+  for (int i = 0; i < 16; ++i) {
+    EXPECT_EQ(krl.real_data[i], code_at(8 + 4 * i)) << "realData " << i;
+    EXPECT_EQ(krl.int_data[i], int_at(i)) << "intData " << i;
+  }
+  EXPECT_EQ(krl.bool_data, bools);
+}
+void expect_wire_krl(WireReader& r, IntAt int_at, std::uint16_t bools) {
+  for (int i = 0; i < 16; ++i) {
+    EXPECT_EQ(r.f32(8 + 4 * i), code_at(8 + 4 * i)) << "realData " << i;
+    EXPECT_EQ(r.i32(72 + 4 * i), int_at(i)) << "intData " << i;
+  }
+  EXPECT_EQ(r.u16(136), bools);
+  EXPECT_EQ(r.u16(138), 0) << "fill";
+}
+
+int msr_out_ints(int i) { return -1000 - i; }
+int msr_in_ints(int i) { return 7 * i - 50; }
+int cmd_out_ints(int i) { return 1 << i; }
+int cmd_in_ints(int i) { return -i; }
+
 // --- measurement: struct -> bytes ---------------------------------------------------------
 
 TEST(FriMeasurementLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
   FriMeasurement m;
   m.send_seq_count = 0x1234;
   m.refl_seq_count = 0xabcd;
-  for (int i = 0; i < 16; ++i) {
-    m.krl.real_data[i] = code_at(8 + 4 * i);
-    m.krl.int_data[i] = -1000 - i;
-  }
-  m.krl.bool_data = 0x8421;
+  set_krl(m.krl, msr_out_ints, 0x8421);
   m.intf.state = FriState::Command;
   m.intf.quality = FriQuality::Bad;
   m.intf.miss_counter = 0xdeadbeef;
@@ -102,8 +160,7 @@ TEST(FriMeasurementLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
   m.robot.control = ControlScheme::JntImp;
   m.robot.error = 0x0102;
   m.robot.warning = 0x0304;
-  for (const auto& f : kMeasurementFloats)
-    for (int k = 0; k < f.count; ++k) f.at(m, k) = code_at(f.offset + 4 * k);
+  set_floats(m, kMeasurementFloats);
 
   MeasurementBytes bytes;
   bytes.fill(0xee);
@@ -116,12 +173,7 @@ TEST(FriMeasurementLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
   EXPECT_EQ(r.u16(2), 0xabcd);
   EXPECT_EQ(r.u16(4), 916);
   EXPECT_EQ(r.u16(6), 0x2006);
-  for (int i = 0; i < 16; ++i) {
-    EXPECT_EQ(r.f32(8 + 4 * i), code_at(8 + 4 * i)) << "realData " << i;
-    EXPECT_EQ(r.i32(72 + 4 * i), -1000 - i) << "intData " << i;
-  }
-  EXPECT_EQ(r.u16(136), 0x8421);
-  EXPECT_EQ(r.u16(138), 0) << "fill";
+  expect_wire_krl(r, msr_out_ints, 0x8421);
   EXPECT_EQ(r.u16(144), 2) << "state";
   EXPECT_EQ(r.u16(146), 1) << "quality";
   EXPECT_EQ(r.u32(176), 0xdeadbeefu) << "missCounter";
@@ -129,9 +181,7 @@ TEST(FriMeasurementLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
   EXPECT_EQ(r.u16(182), 3) << "control";
   EXPECT_EQ(r.u16(184), 0x0102) << "error";
   EXPECT_EQ(r.u16(186), 0x0304) << "warning";
-  for (const auto& f : kMeasurementFloats)
-    for (int k = 0; k < f.count; ++k)
-      EXPECT_EQ(r.f32(f.offset + 4 * k), code_at(f.offset + 4 * k)) << f.name << "[" << k << "]";
+  expect_wire_floats(r, kMeasurementFloats);
 
   EXPECT_TRUE(r.unread().empty()) << "first byte the test did not check: " << r.unread().front();
 }
@@ -164,11 +214,7 @@ MeasurementBytes hand_built_measurement() {
   w.u16(2, 0xfffe);
   w.u16(4, 916);
   w.u16(6, 0x2006);
-  for (int i = 0; i < 16; ++i) {
-    w.f32(8 + 4 * i, code_at(8 + 4 * i));
-    w.i32(72 + 4 * i, 7 * i - 50);
-  }
-  w.u16(136, 0x0001);
+  write_krl(w, msr_in_ints, 0x0001);
   w.u16(144, 1);
   w.u16(146, 3);
   w.u32(176, 123456);
@@ -176,8 +222,7 @@ MeasurementBytes hand_built_measurement() {
   w.u16(182, 1);
   w.u16(184, 9);
   w.u16(186, 10);
-  for (const auto& f : kMeasurementFloats)
-    for (int k = 0; k < f.count; ++k) w.f32(f.offset + 4 * k, code_at(f.offset + 4 * k));
+  write_floats(w, kMeasurementFloats);
   return bytes;
 }
 
@@ -188,11 +233,7 @@ TEST(FriMeasurementLayout, EveryFieldIsDecodedFromItsDocumentedOffset) {
 
   EXPECT_EQ(m.send_seq_count, 0x0102);
   EXPECT_EQ(m.refl_seq_count, 0xfffe);
-  for (int i = 0; i < 16; ++i) {
-    EXPECT_EQ(m.krl.real_data[i], code_at(8 + 4 * i));
-    EXPECT_EQ(m.krl.int_data[i], 7 * i - 50);
-  }
-  EXPECT_EQ(m.krl.bool_data, 0x0001);
+  expect_krl(m.krl, msr_in_ints, 0x0001);
   EXPECT_EQ(m.intf.state, FriState::Monitor);
   EXPECT_EQ(m.intf.quality, FriQuality::Perfect);
   EXPECT_EQ(m.intf.miss_counter, 123456u);
@@ -200,9 +241,7 @@ TEST(FriMeasurementLayout, EveryFieldIsDecodedFromItsDocumentedOffset) {
   EXPECT_EQ(m.robot.control, ControlScheme::Position);
   EXPECT_EQ(m.robot.error, 9);
   EXPECT_EQ(m.robot.warning, 10);
-  for (const auto& f : kMeasurementFloats)
-    for (int k = 0; k < f.count; ++k)
-      EXPECT_EQ(f.at(m, k), code_at(f.offset + 4 * k)) << f.name << "[" << k << "]";
+  expect_floats(m, kMeasurementFloats);
 }
 
 TEST(FriMeasurementLayout, WireZYXTorquesArriveAsXYZ) {
@@ -236,14 +275,9 @@ TEST(FriCommandLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
   FriCommand c;
   c.send_seq_count = 0xfffe;
   c.refl_seq_count = 0x0001;
-  for (int i = 0; i < 16; ++i) {
-    c.krl.real_data[i] = code_at(8 + 4 * i);
-    c.krl.int_data[i] = 1 << i;
-  }
-  c.krl.bool_data = 0x1001;
+  set_krl(c.krl, cmd_out_ints, 0x1001);
   c.cmd_flags = 0x00003535;
-  for (const auto& f : kCommandFloats)
-    for (int k = 0; k < f.count; ++k) f.at(c, k) = code_at(f.offset + 4 * k);
+  set_floats(c, kCommandFloats);
 
   CommandBytes bytes;
   bytes.fill(0xee);
@@ -254,16 +288,9 @@ TEST(FriCommandLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
   EXPECT_EQ(r.u16(2), 0x0001);
   EXPECT_EQ(r.u16(4), 376);
   EXPECT_EQ(r.u16(6), 0x1005);
-  for (int i = 0; i < 16; ++i) {
-    EXPECT_EQ(r.f32(8 + 4 * i), code_at(8 + 4 * i));
-    EXPECT_EQ(r.i32(72 + 4 * i), 1 << i);
-  }
-  EXPECT_EQ(r.u16(136), 0x1001);
-  EXPECT_EQ(r.u16(138), 0) << "fill";
+  expect_wire_krl(r, cmd_out_ints, 0x1001);
   EXPECT_EQ(r.u32(140), 0x00003535u) << "cmdFlags";
-  for (const auto& f : kCommandFloats)
-    for (int k = 0; k < f.count; ++k)
-      EXPECT_EQ(r.f32(f.offset + 4 * k), code_at(f.offset + 4 * k)) << f.name << "[" << k << "]";
+  expect_wire_floats(r, kCommandFloats);
   EXPECT_TRUE(r.unread().empty()) << "first byte the test did not check: " << r.unread().front();
 }
 
@@ -292,14 +319,9 @@ CommandBytes hand_built_command() {
   w.u16(2, 76);
   w.u16(4, 376);
   w.u16(6, 0x1005);
-  for (int i = 0; i < 16; ++i) {
-    w.f32(8 + 4 * i, code_at(8 + 4 * i));
-    w.i32(72 + 4 * i, -i);
-  }
-  w.u16(136, 0x0003);
+  write_krl(w, cmd_in_ints, 0x0003);
   w.u32(140, 0x0035);
-  for (const auto& f : kCommandFloats)
-    for (int k = 0; k < f.count; ++k) w.f32(f.offset + 4 * k, code_at(f.offset + 4 * k));
+  write_floats(w, kCommandFloats);
   return bytes;
 }
 
@@ -309,15 +331,9 @@ TEST(FriCommandLayout, EveryFieldIsDecodedFromItsDocumentedOffset) {
   ASSERT_EQ(decode_command(bytes.data(), bytes.size(), c), DecodeStatus::Ok);
   EXPECT_EQ(c.send_seq_count, 77);
   EXPECT_EQ(c.refl_seq_count, 76);
-  for (int i = 0; i < 16; ++i) {
-    EXPECT_EQ(c.krl.real_data[i], code_at(8 + 4 * i));
-    EXPECT_EQ(c.krl.int_data[i], -i);
-  }
-  EXPECT_EQ(c.krl.bool_data, 0x0003);
+  expect_krl(c.krl, cmd_in_ints, 0x0003);
   EXPECT_EQ(c.cmd_flags, 0x0035u);
-  for (const auto& f : kCommandFloats)
-    for (int k = 0; k < f.count; ++k)
-      EXPECT_EQ(f.at(c, k), code_at(f.offset + 4 * k)) << f.name << "[" << k << "]";
+  expect_floats(c, kCommandFloats);
 }
 
 // --- round trips --------------------------------------------------------------------------
