@@ -67,6 +67,18 @@ Result Component::run_hook(Result (Component::*hook)()) {
   return Result::failure("exception: " + why);
 }
 
+// stopHook or cleanupHook: its exception leaves the component in Exception, refused as "<name>: <verb>: exception".
+Result Component::run_closing_hook(void (Component::*hook)(), const char* verb) {
+  try {
+    (this->*hook)();
+  } catch (const std::exception& e) {
+    set_message((std::string("exception: ") + e.what()).c_str());
+    state_.store(TaskState::Exception, std::memory_order_release);
+    return Result::failure(name_ + ": " + verb + ": exception: " + e.what());
+  }
+  return Result::success();
+}
+
 Result Component::enter(TaskState ok1, TaskState ok2, TaskState to, const char* verb, Result (Component::*hook)()) {
   std::lock_guard<std::mutex> lock(host_mutex_);
   TaskState from = state();
@@ -96,14 +108,7 @@ Result Component::stop() {
     return Result::failure("cannot stop " + name_ + ": it is " + std::string(to_string(from)));
   // Leave Running first so that the activity no longer calls updateHook while stopHook runs.
   state_.store(TaskState::Stopped, std::memory_order_release);
-  try {
-    stopHook();
-  } catch (const std::exception& e) {
-    set_message((std::string("exception: ") + e.what()).c_str());
-    state_.store(TaskState::Exception, std::memory_order_release);
-    return Result::failure(name_ + ": stop: exception: " + e.what());
-  }
-  return Result::success();
+  return run_closing_hook(&Component::stopHook, "stop");
 }
 
 Result Component::cleanup() {
@@ -112,13 +117,7 @@ Result Component::cleanup() {
   if (from != TaskState::Stopped && from != TaskState::Exception)
     return Result::failure("cannot clean up " + name_ + ": it is " + std::string(to_string(from)) +
                            (from == TaskState::PreOperational ? " already" : "; stop it first"));
-  try {
-    cleanupHook();
-  } catch (const std::exception& e) {
-    set_message((std::string("exception: ") + e.what()).c_str());
-    state_.store(TaskState::Exception, std::memory_order_release);
-    return Result::failure(name_ + ": cleanup: exception: " + e.what());
-  }
+  if (Result r = run_closing_hook(&Component::cleanupHook, "cleanup"); !r) return r;
   state_.store(TaskState::PreOperational, std::memory_order_release);
   set_message("");
   return Result::success();

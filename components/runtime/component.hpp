@@ -133,6 +133,7 @@ class Component {
   void set_message(const char* text) noexcept;
   Result enter(TaskState from_ok1, TaskState from_ok2, TaskState to, const char* verb, Result (Component::*hook)());
   Result run_hook(Result (Component::*hook)());
+  Result run_closing_hook(void (Component::*hook)(), const char* verb);
   void run_pending_operation() noexcept;
 
   std::string name_;

@@ -78,15 +78,33 @@ class PortBase {
 template <typename T>
 class OutputPort;
 
+// What a port of type T says of itself, input or output: its type, and for the host its record fields.
 template <typename T>
-class InputPort : public PortBase {
+class TypedPort : public PortBase {
  public:
-  explicit InputPort(std::string name, std::string description = "")
-      : PortBase(std::move(name), std::move(description), Direction::Input),
-        channel_(std::make_shared<Channel<T>>(ConnPolicy::data())) {}
-
+  using PortBase::PortBase;
   std::string type_name() const override { return TypeName<T>::get(); }
   std::type_index type() const override { return typeid(T); }
+  bool host_supported() const override { return HostCodec<T>::supported; }
+  std::vector<HostField> host_fields() const override {
+    if constexpr (is_record_v<T>) return record_fields<T>();
+    else return {};
+  }
+
+ protected:
+  Result no_host_conversion() const {
+    return Result::failure("port " + full_name() + " has type " + type_name() + ", which has no host conversion");
+  }
+};
+
+template <typename T>
+class InputPort : public TypedPort<T> {
+ public:
+  explicit InputPort(std::string name, std::string description = "")
+      : TypedPort<T>(std::move(name), std::move(description), PortBase::Direction::Input),
+        channel_(std::make_shared<Channel<T>>(ConnPolicy::data())) {}
+  using PortBase::full_name;
+  using TypedPort<T>::type_name;
 
   // NewData: `out` holds a sample not read before; OldData: the last sample again; NoData: none ever.
   FlowStatus read(T& out) noexcept {
@@ -109,11 +127,6 @@ class InputPort : public PortBase {
   void set_trigger(EventTrigger* t) override { trigger_ = t; }
   EventTrigger* trigger() const { return trigger_; }
 
-  bool host_supported() const override { return HostCodec<T>::supported; }
-  std::vector<HostField> host_fields() const override {
-    if constexpr (is_record_v<T>) return record_fields<T>();
-    else return {};
-  }
   Expected<HostSample> host_read() override {
     return Result::failure("input port " + full_name() + " is read by its component; read the output port that feeds it");
   }
@@ -131,7 +144,7 @@ class InputPort : public PortBase {
       return Result::success();
     } else {
       (void)in;
-      return Result::failure("port " + full_name() + " has type " + type_name() + ", which has no host conversion");
+      return this->no_host_conversion();
     }
   }
 
@@ -149,14 +162,13 @@ class InputPort : public PortBase {
 };
 
 template <typename T>
-class OutputPort : public PortBase {
+class OutputPort : public TypedPort<T> {
  public:
   explicit OutputPort(std::string name, std::string description = "")
-      : PortBase(std::move(name), std::move(description), Direction::Output),
+      : TypedPort<T>(std::move(name), std::move(description), PortBase::Direction::Output),
         tap_(std::make_shared<Channel<T>>(ConnPolicy::data())) {}
-
-  std::string type_name() const override { return TypeName<T>::get(); }
-  std::type_index type() const override { return typeid(T); }
+  using PortBase::full_name;
+  using TypedPort<T>::type_name;
 
   // Never blocks or allocates. Returns false when a Buffer connection refused the sample (full).
   bool write(const T& sample) noexcept {
@@ -191,11 +203,6 @@ class OutputPort : public PortBase {
   uint64_t written() const { return written_; }
 
   bool connected() const override { return !connections_.empty(); }
-  bool host_supported() const override { return HostCodec<T>::supported; }
-  std::vector<HostField> host_fields() const override {
-    if constexpr (is_record_v<T>) return record_fields<T>();
-    else return {};
-  }
   Expected<HostSample> host_read() override {
     if constexpr (HostCodec<T>::supported) {
       std::lock_guard<std::mutex> lock(host_mutex_);
@@ -209,7 +216,7 @@ class OutputPort : public PortBase {
       if (host_has_) out.matrix = HostCodec<T>::to_host(host_last_);
       return out;
     } else {
-      return Result::failure("port " + full_name() + " has type " + type_name() + ", which has no host conversion");
+      return this->no_host_conversion();
     }
   }
   Result host_write(const HostMatrix&) override {

@@ -182,15 +182,14 @@ struct HostCodec<T, std::enable_if_t<is_record_v<T>>> {
 
 }  // namespace safedoor
 
-// A record whose list names its fields only, X(name) (the struct declared by hand beside it).
-#define SAFEDOOR_RECORD_VISIT(field) f(#field, "", "", r.field);
-#define SAFEDOOR_RECORD(TYPE, NAME, LIST)               \
+// TYPE as the record NAME whose fields LIST(VISIT) visits, VISIT calling f(name, unit, doc, r.field).
+#define SAFEDOOR_RECORD_OF(TYPE, NAME, LIST, VISIT)     \
   template <>                                           \
   struct RecordFields<TYPE> {                           \
     static constexpr bool defined = true;               \
     template <typename Rec, typename F>                 \
     static void each(Rec& r, F&& f) {                   \
-      LIST(SAFEDOOR_RECORD_VISIT)                       \
+      LIST(VISIT)                                       \
     }                                                   \
   };                                                    \
   template <>                                           \
@@ -198,21 +197,13 @@ struct HostCodec<T, std::enable_if_t<is_record_v<T>>> {
     static std::string get() { return #NAME; }          \
   };
 
+// A record whose list names its fields only, X(name) (the struct declared by hand beside it).
+#define SAFEDOOR_RECORD_VISIT(field) f(#field, "", "", r.field);
+#define SAFEDOOR_RECORD(TYPE, NAME, LIST) SAFEDOOR_RECORD_OF(TYPE, NAME, LIST, SAFEDOOR_RECORD_VISIT)
+
 // A record declared once by its list X(type, name, unit, doc): the members (value-initialised, so
 // zeros and the enums' first values) and the codec both come from it.
 #define SAFEDOOR_RECORD_MEMBER(type, name, unit, doc) type name{};
 #define SAFEDOOR_RECORD_MEMBERS(LIST) LIST(SAFEDOOR_RECORD_MEMBER)
 #define SAFEDOOR_TYPED_RECORD_VISIT(type, name, unit, doc) f(#name, unit, doc, r.name);
-#define SAFEDOOR_TYPED_RECORD(TYPE, NAME, LIST)         \
-  template <>                                           \
-  struct RecordFields<TYPE> {                           \
-    static constexpr bool defined = true;               \
-    template <typename Rec, typename F>                 \
-    static void each(Rec& r, F&& f) {                   \
-      LIST(SAFEDOOR_TYPED_RECORD_VISIT)                 \
-    }                                                   \
-  };                                                    \
-  template <>                                           \
-  struct TypeName<TYPE> {                               \
-    static std::string get() { return #NAME; }          \
-  };
+#define SAFEDOOR_TYPED_RECORD(TYPE, NAME, LIST) SAFEDOOR_RECORD_OF(TYPE, NAME, LIST, SAFEDOOR_TYPED_RECORD_VISIT)

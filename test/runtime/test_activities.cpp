@@ -11,10 +11,13 @@
 using namespace safedoor;
 
 namespace {
-// Records the order in which components run.
+// Records the order in which components run; configured and started from the start.
 struct Tracer : Component {
   std::vector<std::string>* log;
-  Tracer(const std::string& n, std::vector<std::string>* l) : Component(n), log(l) {}
+  Tracer(const std::string& n, std::vector<std::string>* l) : Component(n), log(l) {
+    EXPECT_TRUE(configure());
+    EXPECT_TRUE(start());
+  }
   void updateHook(const Cycle& c) override { log->push_back(name() + "@" + std::to_string(c.time_s)); }
 };
 
@@ -34,11 +37,7 @@ void run(Component& c) {
 TEST(Lockstep, PeriodicActivitiesRunAtTheirPeriodsInOrder) {
   std::vector<std::string> log;
   Tracer fast("fast", &log), slow("slow", &log);
-  run(fast);
-  run(slow);
-  ActivitySpec a = ActivitySpec::periodic(0.001);
-  ActivitySpec b = ActivitySpec::periodic(0.002);
-  Activity af(fast, a), as(slow, b);
+  Activity af(fast, ActivitySpec::periodic(0.001)), as(slow, ActivitySpec::periodic(0.002));
   LockstepExecutor ex;
   ex.add(&af);
   ex.add(&as);
@@ -53,8 +52,6 @@ TEST(Lockstep, PeriodicActivitiesRunAtTheirPeriodsInOrder) {
 TEST(Lockstep, HigherPriorityRunsFirstAtEqualTimes) {
   std::vector<std::string> log;
   Tracer low("low", &log), high("high", &log);
-  run(low);
-  run(high);
   ActivitySpec sl = ActivitySpec::periodic(0.001);
   ActivitySpec sh = ActivitySpec::periodic(0.001);
   sh.priority = 90;
@@ -69,9 +66,6 @@ TEST(Lockstep, HigherPriorityRunsFirstAtEqualTimes) {
 TEST(Lockstep, SlavesRunInDeclaredOrderWithTheMastersTime) {
   std::vector<std::string> log;
   Tracer master("fri", &log), s1("trajectory", &log), s2("impedance", &log);
-  run(master);
-  run(s1);
-  run(s2);
   Activity am(master, ActivitySpec::periodic(0.001));
   ActivitySpec slave = ActivitySpec::slave();
   Activity a1(s1, slave), a2(s2, slave);

@@ -47,6 +47,17 @@ TEST(Ports, DataKeepsOnlyTheLatestValue) {
   EXPECT_EQ(p.in.read(v), FlowStatus::OldData);
 }
 
+// `in` gives first, first + 1, ..., last as new samples, then last again as old data.
+void expect_reads(InputPort<int>& in, int first, int last) {
+  int v = 0;
+  for (int expect = first; expect <= last; ++expect) {
+    EXPECT_EQ(in.read(v), FlowStatus::NewData);
+    EXPECT_EQ(v, expect);
+  }
+  EXPECT_EQ(in.read(v), FlowStatus::OldData);
+  EXPECT_EQ(v, last);
+}
+
 TEST(Ports, BufferRefusesNewSamplesWhenFull) {
   Pair<int> p(ConnPolicy::buffer(3));
   EXPECT_TRUE(p.out.write(1));
@@ -54,25 +65,14 @@ TEST(Ports, BufferRefusesNewSamplesWhenFull) {
   EXPECT_TRUE(p.out.write(3));
   EXPECT_FALSE(p.out.write(4));
   EXPECT_EQ(p.in.channel().refused(), 1u);
-  int v = 0;
-  for (int expect = 1; expect <= 3; ++expect) {
-    EXPECT_EQ(p.in.read(v), FlowStatus::NewData);
-    EXPECT_EQ(v, expect);
-  }
-  EXPECT_EQ(p.in.read(v), FlowStatus::OldData);
-  EXPECT_EQ(v, 3);
+  expect_reads(p.in, 1, 3);
 }
 
 TEST(Ports, CircularBufferDropsTheOldest) {
   Pair<int> p(ConnPolicy::circular(3));
   for (int i = 1; i <= 5; ++i) EXPECT_TRUE(p.out.write(i));
   EXPECT_EQ(p.in.channel().dropped(), 2u);
-  int v = 0;
-  for (int expect = 3; expect <= 5; ++expect) {
-    EXPECT_EQ(p.in.read(v), FlowStatus::NewData);
-    EXPECT_EQ(v, expect);
-  }
-  EXPECT_EQ(p.in.read(v), FlowStatus::OldData);
+  expect_reads(p.in, 3, 5);
 }
 
 TEST(Ports, TypeMismatchIsRefusedWithBothNamesAndTypes) {
