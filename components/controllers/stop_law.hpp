@@ -5,7 +5,8 @@
 // cycle and on the measured force:
 //   - (18) brakes D's velocity from F_0 to F_l (a zero velocity at and beyond F_l);
 //   - while the resisting force exceeds F_l, D is pulled back towards E by gain (f - F_l) / K: the spring
-//     gives up the excess, which at a stop is the arm's momentum being decelerated through the grip.
+//     gives up the excess, which at a stop is the arm's momentum being decelerated through the grip;
+//   - while the tool is faster than commanded, the spring's lead is cut so that it accelerates no further.
 // Plain functions, allocation-free and noexcept (the 1 ms path).
 #pragma once
 #include "controllers/cartesian_types.hpp"
@@ -21,7 +22,8 @@ Vector6 braked_velocity(const Vector6& velocity, const Vector6& wrench_e, const 
                         const Vector6& force_brake) noexcept;
 
 // The force to bound: on each axis with a force limit the measured wrench or, where the resisting force
-// rises, its value lead_over_dt cycles ahead at this cycle's rate (previous: the last cycle's wrench).
+// rises, its value lead_over_dt cycles ahead at this cycle's rate (previous: the last cycle's wrench). Only a
+// force that already resisted the motion is extrapolated: one that pulled the tool along and lets go is no stop.
 Vector6 anticipated_wrench(const Vector6& wrench_e, const Vector6& previous, double lead_over_dt,
                            const Vector6& force_limit) noexcept;
 
@@ -30,6 +32,14 @@ Vector6 anticipated_wrench(const Vector6& wrench_e, const Vector6& previous, dou
 Eigen::Isometry3d relieved_desired(const Eigen::Isometry3d& desired, const Eigen::Isometry3d& measured,
                                    const Vector6& wrench_e, const Vector6& force_limit, const Vector6& stiffness,
                                    double gain) noexcept;
+
+// D moved back along E's axes with a force limit where the tool, moving in the limit's sense, is faster
+// than factor * the commanded speed: the spring's lead is cut to what the damper and the resisting force
+// take, K (D - x) <= B x' + f, so that the tool accelerates no further (a catch's release, a door that gives).
+Eigen::Isometry3d speed_bounded_desired(const Eigen::Isometry3d& desired, const Eigen::Isometry3d& measured,
+                                        const Vector6& velocity_e, const Vector6& commanded, const Vector6& wrench_e,
+                                        const Vector6& force_limit, const Vector6& stiffness, const Vector6& damping,
+                                        double factor) noexcept;
 
 // Whether a command asks for the law: any non-zero force limit.
 inline bool bounds_force(const CartesianCommand& c) noexcept { return (c.force_limit.array() != 0.0).any(); }
