@@ -7,10 +7,8 @@
 // stages (kinematics, M, qfrc_bias) describe the present qpos/qvel between calls, so a readout
 // and the next substep's law see the same, current state.
 //
-// Joint friction: the MJCF has none (so that M and qfrc_bias equal the URDF's). The LWR4+'s
-// joints are torque controlled on their link-side torque sensors, which compensates most of the
-// harmonic drives' friction; what remains at the link is a few tenths of a Nm. It is set here as
-// MuJoCo dof_frictionloss (dry, solved as a constraint) and dof_damping (viscous), per joint.
+// Joint friction: none in the MJCF (so that M and qfrc_bias equal the URDF's); the few tenths of a Nm
+// a torque-controlled LWR4+ joint keeps are set here as dof_frictionloss and dof_damping, per joint.
 //
 // Not thread-safe; the per-substep and readout calls allocate nothing (buffers are sized at
 // construction; MuJoCo works on its own mjData stack).

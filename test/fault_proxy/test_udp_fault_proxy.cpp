@@ -79,6 +79,15 @@ class ProxyTest : public ::testing::Test {
   void step(double seconds) {
     ASSERT_EQ(ex.step(seconds).message, "");
   }
+  // The KRC sends tags 0 .. n-1, one a cycle: the tags that reached the remote, in their order.
+  std::vector<int> krc_sends_tags(std::uint16_t n) {
+    std::vector<int> arrived;
+    for (std::uint16_t i = 0; i < n; ++i) {
+      krc_sends(i);
+      for (int t : remote.tags(0)) arrived.push_back(t);
+    }
+    return arrived;
+  }
   double stat(const std::string& name) const {
     const Strings names = UdpFaultProxy::stat_names();
     for (std::size_t i = 0; i < names.size(); ++i)
@@ -221,11 +230,7 @@ TEST_F(ProxyTest, FaultsApplyOnlyWithinTheirTimeWindow) {
   set("faults_from_s", Value(0.010));
   set("faults_until_s", Value(0.020));
   start();
-  std::vector<int> arrived;
-  for (std::uint16_t i = 0; i < 30; ++i) {
-    krc_sends(i);
-    for (int t : remote.tags(0)) arrived.push_back(t);
-  }
+  const std::vector<int> arrived = krc_sends_tags(30);
   EXPECT_EQ(stat("msr_dropped"), 10);
   for (int t : arrived) EXPECT_TRUE(t < 10 || t >= 20) << "datagram " << t << " passed inside the window";
 }
@@ -235,11 +240,7 @@ TEST_F(ProxyTest, TheSameSeedGivesTheSameFaults) {
   set("msr_delay_rate", Value(0.2));
   set("msr_duplicate_rate", Value(0.2));
   start();
-  std::vector<int> first;
-  for (std::uint16_t i = 0; i < 200; ++i) {
-    krc_sends(i);
-    for (int t : remote.tags(0)) first.push_back(t);
-  }
+  std::vector<int> first = krc_sends_tags(200);
   step(0.01);
   for (int t : remote.tags(0)) first.push_back(t);
 
