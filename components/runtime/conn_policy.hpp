@@ -16,25 +16,13 @@ struct ConnPolicy {
   static ConnPolicy circular(std::size_t n) { return {ConnType::CircularBuffer, n}; }
 };
 
-inline const char* to_string(ConnType t) {
-  switch (t) {
-    case ConnType::Data: return "DATA";
-    case ConnType::Buffer: return "BUFFER";
-    case ConnType::CircularBuffer: return "CIRCULAR_BUFFER";
-  }
-  return "?";
-}
+inline constexpr const char* kConnTypeNames[] = {"DATA", "BUFFER", "CIRCULAR_BUFFER"};
+inline const char* to_string(ConnType t) { return kConnTypeNames[static_cast<int>(t)]; }
 
 // Result of InputPort::read(), as RTT's FlowStatus.
 enum class FlowStatus { NoData = 0, OldData = 1, NewData = 2 };
 
-inline const char* to_string(FlowStatus s) {
-  switch (s) {
-    case FlowStatus::NoData: return "NoData";
-    case FlowStatus::OldData: return "OldData";
-    case FlowStatus::NewData: return "NewData";
-  }
-  return "?";
-}
+inline constexpr const char* kFlowStatusNames[] = {"NoData", "OldData", "NewData"};
+inline const char* to_string(FlowStatus s) { return kFlowStatusNames[static_cast<int>(s)]; }
 
 }  // namespace safedoor

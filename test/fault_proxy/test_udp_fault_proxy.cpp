@@ -79,6 +79,14 @@ class ProxyTest : public ::testing::Test {
   void step(double seconds) {
     ASSERT_EQ(ex.step(seconds).message, "");
   }
+  // A measurement through the proxy (so that it knows where the KRC is), then the remote's answer tagged
+  // `tag`, readable at the proxy; the proxy has not run on it yet.
+  void remote_answers(std::uint16_t tag) {
+    krc_sends(1);
+    remote.tags();
+    remote.send_tagged(remote.from, tag);
+    wait_readable(proxy->event_fds().at(1), 1000);
+  }
   // The KRC sends tags 0 .. n-1, one a cycle: the tags that reached the remote, in their order.
   std::vector<int> krc_sends_tags(std::uint16_t n) {
     std::vector<int> arrived;
@@ -161,10 +169,7 @@ TEST_F(ProxyTest, AReorderedDatagramWithNoSuccessorGoesOutAfterMaxHold) {
   set("cmd_reorder_rate", Value(1.0));
   set("max_hold_s", Value(0.01));
   start();
-  krc_sends(1);
-  remote.tags();
-  remote.send_tagged(remote.from, 9);
-  wait_readable(proxy->event_fds().at(1), 1000);
+  remote_answers(9);
   step(0.005);
   EXPECT_TRUE(krc.tags(5).empty());
   step(0.006);
@@ -174,10 +179,7 @@ TEST_F(ProxyTest, AReorderedDatagramWithNoSuccessorGoesOutAfterMaxHold) {
 TEST_F(ProxyTest, ADuplicatedDatagramArrivesTwice) {
   set("cmd_duplicate_rate", Value(1.0));
   start();
-  krc_sends(1);
-  remote.tags();
-  remote.send_tagged(remote.from, 5);
-  wait_readable(proxy->event_fds().at(1), 1000);
+  remote_answers(5);
   step(0.001);
   EXPECT_EQ(krc.tags(), (std::vector<int>{5, 5}));
   EXPECT_EQ(stat("cmd_duplicated"), 1);
