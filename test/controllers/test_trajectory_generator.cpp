@@ -37,6 +37,10 @@ struct Rig : GeneratorRig {
   }
 };
 
+// Where most tests hold the flange, and the tool frame E there.
+const Isometry3d kFlange = some_flange();
+const Isometry3d kE0 = kFlange * urdf_tool();
+
 double distance(const Isometry3d& a, const Isometry3d& b) { return (a.matrix() - b.matrix()).norm(); }
 
 }  // namespace
@@ -60,13 +64,11 @@ TEST(TrajectoryGenerator, WritesNothingBeforeTheFirstMeasuredPose) {
 TEST(TrajectoryGenerator, ConstantVelocityForOneSecondMovesDAlongEsZ) {
   Rig r;
   configure_and_start(r.tg);
-  const Isometry3d w = some_flange();
-  const Isometry3d e0 = w * urdf_tool();
-  r.run_at_task_period(pull(0.04), w, 1000);
+  r.run_at_task_period(pull(0.04), kFlange, 1000);
   const Isometry3d d = r.setpoint.last.desired;
-  const Vector3d moved = d.translation() - e0.translation();
-  EXPECT_NEAR((moved - 0.04 * e0.linear().col(2)).norm(), 0.0, 1e-12);  // 0.04 m/s for 1 s, (8)
-  EXPECT_LT((d.linear() - e0.linear()).norm(), 1e-12);
+  const Vector3d moved = d.translation() - kE0.translation();
+  EXPECT_NEAR((moved - 0.04 * kE0.linear().col(2)).norm(), 0.0, 1e-12);  // 0.04 m/s for 1 s, (8)
+  EXPECT_LT((d.linear() - kE0.linear()).norm(), 1e-12);
   EXPECT_FALSE(r.setpoint.last.velocity_zeroed_by_watchdog);
 }
 
@@ -76,10 +78,8 @@ TEST(TrajectoryGenerator, AngularVelocityTurnsDAboutEsAxis) {
   CartesianCommand c = pull(0.0);
   c.velocity = axis6(5, 0.5);
   c.stiffness = Vector6::Constant(100.0);  // stiff everywhere, so nothing is followed
-  const Isometry3d w = some_flange();
-  r.run_at_task_period(c, w, 1000);
-  const Isometry3d e0 = w * urdf_tool();
-  const Vector6 s = spring_in_tool(e0, r.setpoint.last.desired);
+  r.run_at_task_period(c, kFlange, 1000);
+  const Vector6 s = spring_in_tool(kE0, r.setpoint.last.desired);
   EXPECT_NEAR((s - axis6(5, 0.5)).norm(), 0.0, 1e-9);
 }
 
@@ -101,11 +101,9 @@ TEST(TrajectoryGenerator, CopiesStiffnessDampingForceAndTool) {
 TEST(TrajectoryGenerator, KeepsTheLastCommandBetweenTaskPeriods) {
   Rig r;
   configure_and_start(r.tg);
-  const Isometry3d w = some_flange();
   r.send(pull(0.04));
-  for (int cycle = 0; cycle < 40; ++cycle) r.step(w);  // 40 ms < watchdog_s: the velocity stands
-  const Isometry3d e0 = w * urdf_tool();
-  EXPECT_NEAR(spring_in_tool(e0, r.setpoint.last.desired)[2], 40 * 0.04e-3, 1e-12);
+  for (int cycle = 0; cycle < 40; ++cycle) r.step(kFlange);  // 40 ms < watchdog_s: the velocity stands
+  EXPECT_NEAR(spring_in_tool(kE0, r.setpoint.last.desired)[2], 40 * 0.04e-3, 1e-12);
   EXPECT_EQ(r.setpoint.last.stiffness[2], 4000.0);
   EXPECT_FALSE(r.tripped.get());
 }
@@ -113,14 +111,12 @@ TEST(TrajectoryGenerator, KeepsTheLastCommandBetweenTaskPeriods) {
 TEST(TrajectoryGenerator, WatchdogZeroesTheVelocityWithoutAJump) {
   Rig r;
   configure_and_start(r.tg);
-  const Isometry3d w = some_flange();
-  const Isometry3d e0 = w * urdf_tool();
   r.send(pull(0.04));
   double previous_z = 0.0;
   int first_trip = -1;
   for (int cycle = 0; cycle < 200; ++cycle) {
-    const ImpedanceSetpoint& sp = r.step(w);
-    const double z = spring_in_tool(e0, sp.desired)[2];
+    const ImpedanceSetpoint& sp = r.step(kFlange);
+    const double z = spring_in_tool(kE0, sp.desired)[2];
     EXPECT_LE(z - previous_z, 0.04e-3 + 1e-12) << cycle;  // never more than one step: no jump
     EXPECT_GE(z - previous_z, -1e-12) << cycle;
     previous_z = z;
@@ -133,9 +129,9 @@ TEST(TrajectoryGenerator, WatchdogZeroesTheVelocityWithoutAJump) {
   EXPECT_EQ(r.setpoint.last.stiffness[2], 4000.0);  // and the impedance stays
   // A new command clears the trip and the motion resumes from there.
   r.send(pull(0.04));
-  const ImpedanceSetpoint& sp = r.step(w);
+  const ImpedanceSetpoint& sp = r.step(kFlange);
   EXPECT_FALSE(sp.velocity_zeroed_by_watchdog);
-  EXPECT_NEAR(spring_in_tool(e0, sp.desired)[2], 52 * 0.04e-3, 1e-12);
+  EXPECT_NEAR(spring_in_tool(kE0, sp.desired)[2], 52 * 0.04e-3, 1e-12);
 }
 
 TEST(TrajectoryGenerator, BeforeAnyCommandTheArmFloatsAndDFollowsE) {
@@ -166,15 +162,14 @@ TEST(TrajectoryGenerator, InitialStiffnessHoldsTheStartPose) {
 TEST(TrajectoryGenerator, ANewToolReBasesDSoTheFlangeTargetStays) {
   Rig r;
   configure_and_start(r.tg);
-  const Isometry3d w = some_flange();
   CartesianCommand stiff = pull(0.04);
   stiff.stiffness = Vector6::Constant(1000.0);
-  r.run_at_task_period(stiff, w, 20);
+  r.run_at_task_period(stiff, kFlange, 20);
   const Isometry3d flange_target = r.setpoint.last.desired * urdf_tool().inverse();
   stiff.velocity.setZero();
   stiff.tool = Isometry3d::Identity();
   r.send(stiff);
-  const ImpedanceSetpoint& sp = r.step(w);
+  const ImpedanceSetpoint& sp = r.step(kFlange);
   EXPECT_LT(distance(sp.desired * sp.tool.inverse(), flange_target), 1e-12);
 }
 
