@@ -7,10 +7,8 @@
 // stages (kinematics, M, qfrc_bias) describe the present qpos/qvel between calls, so a readout
 // and the next substep's law see the same, current state.
 //
-// Joint friction: the MJCF has none (so that M and qfrc_bias equal the URDF's). The LWR4+'s
-// joints are torque controlled on their link-side torque sensors, which compensates most of the
-// harmonic drives' friction; what remains at the link is a few tenths of a Nm. It is set here as
-// MuJoCo dof_frictionloss (dry, solved as a constraint) and dof_damping (viscous), per joint.
+// Joint friction: none in the MJCF (so that M and qfrc_bias equal the URDF's); the few tenths of a Nm
+// a torque-controlled LWR4+ joint keeps are set here as dof_frictionloss and dof_damping, per joint.
 //
 // Not thread-safe; the per-substep and readout calls allocate nothing (buffers are sized at
 // construction; MuJoCo works on its own mjData stack).
@@ -119,7 +117,15 @@ class ArmPhysics {
 
   void refresh_sample() noexcept;
   void apply_external_wrench() noexcept;
+  // The interaction wrench, step by step (external_wrench.cpp).
   void capture_external() noexcept;
+  JointVector external_joint_torque() noexcept;
+  void constraint_force_on_dofs() noexcept;
+  void keep_flange_welds() noexcept;
+  Vector6 wrench_for_torque(int site, const JointVector& tau) noexcept;
+  Vector6 in_site_frame(int site, const Vector6& w_world) const noexcept;
+  Vector6 krc_flange_wrench(const JointVector& tau_ext) noexcept;
+  Vector6 tool_wrench_truth() noexcept;
   JointVector arm_rows(const mjtNum* v) const noexcept;  // the arm dofs of an nv-vector
 
   mjModel* model_ = nullptr;

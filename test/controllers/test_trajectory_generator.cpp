@@ -6,29 +6,12 @@
 #include "controllers/impedance_law.hpp"
 #include "harness.hpp"
 
-using namespace safedoor;
-using namespace safedoor::control;
-using namespace safedoor::control::test;
-using Eigen::Isometry3d;
-using Eigen::Vector3d;
+using namespace safedoor::control::test;  // with safedoor, safedoor::control and Eigen's Isometry3d, Vector3d
 
 namespace {
 
-Vector6 axis6(int i, double value) {
-  Vector6 v = Vector6::Zero();
-  v[i] = value;
-  return v;
-}
-
 // The paper's command of (15): motion, stiffness and damping along z only.
-CartesianCommand pull(double v_z, const Isometry3d& tool = urdf_tool()) {
-  CartesianCommand c;
-  c.velocity = axis6(2, v_z);
-  c.stiffness = axis6(2, 4000.0);
-  c.damping = axis6(2, 80.0);
-  c.tool = tool;
-  return c;
-}
+CartesianCommand pull(double v_z, const Isometry3d& tool = urdf_tool()) { return along_z(v_z, 4000.0, 80.0, tool); }
 
 Isometry3d some_flange() {
   Isometry3d w = Isometry3d::Identity();
@@ -37,24 +20,26 @@ Isometry3d some_flange() {
   return w;
 }
 
-struct Rig {
-  Probe probe;
-  TrajectoryGenerator tg{"TG"};
-  Feed<Isometry3d> flange{probe, tg, "msrCartPos"};
-  Tap<ImpedanceSetpoint> setpoint{probe, tg, "setpoint"};
+struct Rig : GeneratorRig {
   Tap<bool> tripped{probe, tg, "watchdogTripped"};
-  Clock clock{tg};
-
-  void send(const CartesianCommand& c) {
-    ASSERT_EQ(tg.port("command")->host_write(HostCodec<CartesianCommand>::to_host(c)).message, "");
-  }
   // One 1 ms cycle with the flange at `w`.
   const ImpedanceSetpoint& step(const Isometry3d& w) {
     flange.write(w);
     clock.step();
     return setpoint.get();
   }
+  // `cycles` cycles with the flange at `w`, `c` sent at the task period (every 10 cycles, the first included).
+  void run_at_task_period(const CartesianCommand& c, const Isometry3d& w, int cycles) {
+    for (int cycle = 0; cycle < cycles; ++cycle) {
+      if (cycle % 10 == 0) send(c);
+      step(w);
+    }
+  }
 };
+
+// Where most tests hold the flange, and the tool frame E there.
+const Isometry3d kFlange = some_flange();
+const Isometry3d kE0 = kFlange * urdf_tool();
 
 double distance(const Isometry3d& a, const Isometry3d& b) { return (a.matrix() - b.matrix()).norm(); }
 
@@ -79,16 +64,11 @@ TEST(TrajectoryGenerator, WritesNothingBeforeTheFirstMeasuredPose) {
 TEST(TrajectoryGenerator, ConstantVelocityForOneSecondMovesDAlongEsZ) {
   Rig r;
   configure_and_start(r.tg);
-  const Isometry3d w = some_flange();
-  const Isometry3d e0 = w * urdf_tool();
-  for (int cycle = 0; cycle < 1000; ++cycle) {
-    if (cycle % 10 == 0) r.send(pull(0.04));  // the task period
-    r.step(w);
-  }
+  r.run_at_task_period(pull(0.04), kFlange, 1000);
   const Isometry3d d = r.setpoint.last.desired;
-  const Vector3d moved = d.translation() - e0.translation();
-  EXPECT_NEAR((moved - 0.04 * e0.linear().col(2)).norm(), 0.0, 1e-12);  // 0.04 m/s for 1 s, (8)
-  EXPECT_LT((d.linear() - e0.linear()).norm(), 1e-12);
+  const Vector3d moved = d.translation() - kE0.translation();
+  EXPECT_NEAR((moved - 0.04 * kE0.linear().col(2)).norm(), 0.0, 1e-12);  // 0.04 m/s for 1 s, (8)
+  EXPECT_LT((d.linear() - kE0.linear()).norm(), 1e-12);
   EXPECT_FALSE(r.setpoint.last.velocity_zeroed_by_watchdog);
 }
 
@@ -98,13 +78,8 @@ TEST(TrajectoryGenerator, AngularVelocityTurnsDAboutEsAxis) {
   CartesianCommand c = pull(0.0);
   c.velocity = axis6(5, 0.5);
   c.stiffness = Vector6::Constant(100.0);  // stiff everywhere, so nothing is followed
-  const Isometry3d w = some_flange();
-  for (int cycle = 0; cycle < 1000; ++cycle) {
-    if (cycle % 10 == 0) r.send(c);
-    r.step(w);
-  }
-  const Isometry3d e0 = w * urdf_tool();
-  const Vector6 s = spring_in_tool(e0, r.setpoint.last.desired);
+  r.run_at_task_period(c, kFlange, 1000);
+  const Vector6 s = spring_in_tool(kE0, r.setpoint.last.desired);
   EXPECT_NEAR((s - axis6(5, 0.5)).norm(), 0.0, 1e-9);
 }
 
@@ -126,11 +101,9 @@ TEST(TrajectoryGenerator, CopiesStiffnessDampingForceAndTool) {
 TEST(TrajectoryGenerator, KeepsTheLastCommandBetweenTaskPeriods) {
   Rig r;
   configure_and_start(r.tg);
-  const Isometry3d w = some_flange();
   r.send(pull(0.04));
-  for (int cycle = 0; cycle < 40; ++cycle) r.step(w);  // 40 ms < watchdog_s: the velocity stands
-  const Isometry3d e0 = w * urdf_tool();
-  EXPECT_NEAR(spring_in_tool(e0, r.setpoint.last.desired)[2], 40 * 0.04e-3, 1e-12);
+  for (int cycle = 0; cycle < 40; ++cycle) r.step(kFlange);  // 40 ms < watchdog_s: the velocity stands
+  EXPECT_NEAR(spring_in_tool(kE0, r.setpoint.last.desired)[2], 40 * 0.04e-3, 1e-12);
   EXPECT_EQ(r.setpoint.last.stiffness[2], 4000.0);
   EXPECT_FALSE(r.tripped.get());
 }
@@ -138,14 +111,12 @@ TEST(TrajectoryGenerator, KeepsTheLastCommandBetweenTaskPeriods) {
 TEST(TrajectoryGenerator, WatchdogZeroesTheVelocityWithoutAJump) {
   Rig r;
   configure_and_start(r.tg);
-  const Isometry3d w = some_flange();
-  const Isometry3d e0 = w * urdf_tool();
   r.send(pull(0.04));
   double previous_z = 0.0;
   int first_trip = -1;
   for (int cycle = 0; cycle < 200; ++cycle) {
-    const ImpedanceSetpoint& sp = r.step(w);
-    const double z = spring_in_tool(e0, sp.desired)[2];
+    const ImpedanceSetpoint& sp = r.step(kFlange);
+    const double z = spring_in_tool(kE0, sp.desired)[2];
     EXPECT_LE(z - previous_z, 0.04e-3 + 1e-12) << cycle;  // never more than one step: no jump
     EXPECT_GE(z - previous_z, -1e-12) << cycle;
     previous_z = z;
@@ -158,9 +129,9 @@ TEST(TrajectoryGenerator, WatchdogZeroesTheVelocityWithoutAJump) {
   EXPECT_EQ(r.setpoint.last.stiffness[2], 4000.0);  // and the impedance stays
   // A new command clears the trip and the motion resumes from there.
   r.send(pull(0.04));
-  const ImpedanceSetpoint& sp = r.step(w);
+  const ImpedanceSetpoint& sp = r.step(kFlange);
   EXPECT_FALSE(sp.velocity_zeroed_by_watchdog);
-  EXPECT_NEAR(spring_in_tool(e0, sp.desired)[2], 52 * 0.04e-3, 1e-12);
+  EXPECT_NEAR(spring_in_tool(kE0, sp.desired)[2], 52 * 0.04e-3, 1e-12);
 }
 
 TEST(TrajectoryGenerator, BeforeAnyCommandTheArmFloatsAndDFollowsE) {
@@ -191,18 +162,14 @@ TEST(TrajectoryGenerator, InitialStiffnessHoldsTheStartPose) {
 TEST(TrajectoryGenerator, ANewToolReBasesDSoTheFlangeTargetStays) {
   Rig r;
   configure_and_start(r.tg);
-  const Isometry3d w = some_flange();
   CartesianCommand stiff = pull(0.04);
   stiff.stiffness = Vector6::Constant(1000.0);
-  for (int cycle = 0; cycle < 20; ++cycle) {
-    if (cycle % 10 == 0) r.send(stiff);
-    r.step(w);
-  }
+  r.run_at_task_period(stiff, kFlange, 20);
   const Isometry3d flange_target = r.setpoint.last.desired * urdf_tool().inverse();
   stiff.velocity.setZero();
   stiff.tool = Isometry3d::Identity();
   r.send(stiff);
-  const ImpedanceSetpoint& sp = r.step(w);
+  const ImpedanceSetpoint& sp = r.step(kFlange);
   EXPECT_LT(distance(sp.desired * sp.tool.inverse(), flange_target), 1e-12);
 }
 

@@ -79,6 +79,23 @@ class ProxyTest : public ::testing::Test {
   void step(double seconds) {
     ASSERT_EQ(ex.step(seconds).message, "");
   }
+  // A measurement through the proxy (so that it knows where the KRC is), then the remote's answer tagged
+  // `tag`, readable at the proxy; the proxy has not run on it yet.
+  void remote_answers(std::uint16_t tag) {
+    krc_sends(1);
+    remote.tags();
+    remote.send_tagged(remote.from, tag);
+    wait_readable(proxy->event_fds().at(1), 1000);
+  }
+  // The KRC sends tags 0 .. n-1, one a cycle: the tags that reached the remote, in their order.
+  std::vector<int> krc_sends_tags(std::uint16_t n) {
+    std::vector<int> arrived;
+    for (std::uint16_t i = 0; i < n; ++i) {
+      krc_sends(i);
+      for (int t : remote.tags(0)) arrived.push_back(t);
+    }
+    return arrived;
+  }
   double stat(const std::string& name) const {
     const Strings names = UdpFaultProxy::stat_names();
     for (std::size_t i = 0; i < names.size(); ++i)
@@ -152,10 +169,7 @@ TEST_F(ProxyTest, AReorderedDatagramWithNoSuccessorGoesOutAfterMaxHold) {
   set("cmd_reorder_rate", Value(1.0));
   set("max_hold_s", Value(0.01));
   start();
-  krc_sends(1);
-  remote.tags();
-  remote.send_tagged(remote.from, 9);
-  wait_readable(proxy->event_fds().at(1), 1000);
+  remote_answers(9);
   step(0.005);
   EXPECT_TRUE(krc.tags(5).empty());
   step(0.006);
@@ -165,10 +179,7 @@ TEST_F(ProxyTest, AReorderedDatagramWithNoSuccessorGoesOutAfterMaxHold) {
 TEST_F(ProxyTest, ADuplicatedDatagramArrivesTwice) {
   set("cmd_duplicate_rate", Value(1.0));
   start();
-  krc_sends(1);
-  remote.tags();
-  remote.send_tagged(remote.from, 5);
-  wait_readable(proxy->event_fds().at(1), 1000);
+  remote_answers(5);
   step(0.001);
   EXPECT_EQ(krc.tags(), (std::vector<int>{5, 5}));
   EXPECT_EQ(stat("cmd_duplicated"), 1);
@@ -221,11 +232,7 @@ TEST_F(ProxyTest, FaultsApplyOnlyWithinTheirTimeWindow) {
   set("faults_from_s", Value(0.010));
   set("faults_until_s", Value(0.020));
   start();
-  std::vector<int> arrived;
-  for (std::uint16_t i = 0; i < 30; ++i) {
-    krc_sends(i);
-    for (int t : remote.tags(0)) arrived.push_back(t);
-  }
+  const std::vector<int> arrived = krc_sends_tags(30);
   EXPECT_EQ(stat("msr_dropped"), 10);
   for (int t : arrived) EXPECT_TRUE(t < 10 || t >= 20) << "datagram " << t << " passed inside the window";
 }
@@ -235,11 +242,7 @@ TEST_F(ProxyTest, TheSameSeedGivesTheSameFaults) {
   set("msr_delay_rate", Value(0.2));
   set("msr_duplicate_rate", Value(0.2));
   start();
-  std::vector<int> first;
-  for (std::uint16_t i = 0; i < 200; ++i) {
-    krc_sends(i);
-    for (int t : remote.tags(0)) first.push_back(t);
-  }
+  std::vector<int> first = krc_sends_tags(200);
   step(0.01);
   for (int t : remote.tags(0)) first.push_back(t);
 
