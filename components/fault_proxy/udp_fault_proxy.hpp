@@ -69,10 +69,10 @@ class UdpFaultProxy : public Component {
   };
   // Larger than any FRI datagram; a longer one is forwarded cut to this (and counted in oversize),
   // which its receiver refuses on size as it would the whole.
-  static constexpr std::size_t kMaxDatagram = 2048;
+  static constexpr std::size_t kMaxDatagram = net::kMaxDatagramBytes;
   // At 1 kHz each way, 128 slots hold 64 ms of traffic: far more than any delay a 1 ms link survives.
   static constexpr int kSlots = 128;
-  static constexpr int kMaxDatagramsPerCycle = 64;
+  static constexpr int kMaxDatagramsPerCycle = net::kMaxDatagramsPerCycle;
 
   struct Slot {
     enum class Use : std::uint8_t { Free, Delayed, Reordered };

@@ -52,9 +52,9 @@ class FRIComponent : public Component {
  private:
   // Datagrams read per wake-up at most, so a flood cannot hold the cycle; the rest wait for the
   // next wake-up (the socket stays readable).
-  static constexpr int kMaxDatagramsPerCycle = 64;
+  static constexpr int kMaxDatagramsPerCycle = net::kMaxDatagramsPerCycle;
   // Larger than any FRI datagram, so an oversized one is seen whole and refused (MSG_TRUNC).
-  using RxBuffer = std::array<std::uint8_t, 2048>;
+  using RxBuffer = std::array<std::uint8_t, net::kMaxDatagramBytes>;
 
   bool drain() noexcept;
   void refuse_foreign() noexcept;

@@ -62,8 +62,8 @@ class LWRSim : public Component {
   void cleanupHook() override;
 
  private:
-  static constexpr int kMaxDatagramsPerCycle = 64;
-  using RxBuffer = std::array<std::uint8_t, 2048>;  // > any FRI datagram: oversize is seen whole
+  static constexpr int kMaxDatagramsPerCycle = net::kMaxDatagramsPerCycle;
+  using RxBuffer = std::array<std::uint8_t, net::kMaxDatagramBytes>;
 
   // Construction: the properties, ports and operations by subject.
   void add_scene_properties();

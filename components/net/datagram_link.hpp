@@ -29,6 +29,11 @@ namespace safedoor::net {
 
 enum class LinkKind : std::uint8_t { Udp, InProcess };
 
+// The largest datagram a link takes whole (more than any FRI datagram, so that an oversize one is seen
+// whole and refused), and the most datagrams a component takes from its link in one cycle.
+inline constexpr std::size_t kMaxDatagramBytes = 2048;
+inline constexpr int kMaxDatagramsPerCycle = 64;
+
 // Validator of a `link` property: empty if `name` is "udp" or "in_process", else why not.
 Result link_kind_problem(const std::string& name);
 LinkKind parse_link_kind(const std::string& name);  // "in_process" -> InProcess, anything else -> Udp

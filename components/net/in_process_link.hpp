@@ -22,7 +22,7 @@ struct Endpoint;
 
 class InProcessLink final : public DatagramLink {
  public:
-  static constexpr std::size_t kMaxDatagram = 2048;  // larger than any FRI datagram
+  static constexpr std::size_t kMaxDatagram = kMaxDatagramBytes;
   static constexpr std::size_t kQueueDepth = 64;     // datagrams waiting per end
   static constexpr int kMaxEndpoints = 256;          // ends bound at once in the process
 
