@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -108,36 +109,65 @@ void expect_wire_floats(WireReader& r, const FloatField<T> (&table)[N]) {
       EXPECT_EQ(r.f32(f.offset + 4 * k), code_at(f.offset + 4 * k)) << f.name << "[" << k << "]";
 }
 
-// The KRL block (offsets 8-137, both datagrams): realData[i] holds its code, intData[i] = int_at(i), and
-// boolData the bits given; set in a struct, written on the wire, checked in a struct or on the wire.
+// The opening both datagrams share (offsets 0-137): sendSeqCount, reflSeqCount, packetSize and
+// datagramId, then the KRL block, where realData[i] holds its code, intData[i] = krl_ints(i) and boolData
+// the bits given. Set in a struct, written on the wire, checked in a struct or on the wire.
 using IntAt = int (*)(int i);
-void set_krl(KrlData& krl, IntAt int_at, std::uint16_t bools) {
+struct Opening {
+  std::uint16_t send_seq;
+  std::uint16_t refl_seq;
+  IntAt krl_ints;
+  std::uint16_t krl_bools;
+};
+// packetSize and datagramId of one datagram, as documented.
+struct Datagram {
+  std::uint16_t size;
+  std::uint16_t id;
+};
+constexpr Datagram kMeasurementDatagram{916, 0x2006};
+constexpr Datagram kCommandDatagram{376, 0x1005};
+
+template <typename T>
+void set_opening(T& msg, const Opening& o) {
+  msg.send_seq_count = o.send_seq;
+  msg.refl_seq_count = o.refl_seq;
   for (int i = 0; i < 16; ++i) {
-    krl.real_data[i] = code_at(8 + 4 * i);
-    krl.int_data[i] = int_at(i);
+    msg.krl.real_data[i] = code_at(8 + 4 * i);
+    msg.krl.int_data[i] = o.krl_ints(i);
   }
-  krl.bool_data = bools;
+  msg.krl.bool_data = o.krl_bools;
 }
-void write_krl(WireWriter& w, IntAt int_at, std::uint16_t bools) {
+void write_opening(WireWriter& w, const Datagram& d, const Opening& o) {
+  w.u16(0, o.send_seq);
+  w.u16(2, o.refl_seq);
+  w.u16(4, d.size);
+  w.u16(6, d.id);
   for (int i = 0; i < 16; ++i) {
     w.f32(8 + 4 * i, code_at(8 + 4 * i));
-    w.i32(72 + 4 * i, int_at(i));
+    w.i32(72 + 4 * i, o.krl_ints(i));
   }
-  w.u16(136, bools);
+  w.u16(136, o.krl_bools);
 }
-void expect_krl(const KrlData& krl, IntAt int_at, std::uint16_t bools) {
+template <typename T>
+void expect_opening(const T& msg, const Opening& o) {
+  EXPECT_EQ(msg.send_seq_count, o.send_seq);
+  EXPECT_EQ(msg.refl_seq_count, o.refl_seq);
   for (int i = 0; i < 16; ++i) {
-    EXPECT_EQ(krl.real_data[i], code_at(8 + 4 * i)) << "realData " << i;
-    EXPECT_EQ(krl.int_data[i], int_at(i)) << "intData " << i;
+    EXPECT_EQ(msg.krl.real_data[i], code_at(8 + 4 * i)) << "realData " << i;
+    EXPECT_EQ(msg.krl.int_data[i], o.krl_ints(i)) << "intData " << i;
   }
-  EXPECT_EQ(krl.bool_data, bools);
+  EXPECT_EQ(msg.krl.bool_data, o.krl_bools);
 }
-void expect_wire_krl(WireReader& r, IntAt int_at, std::uint16_t bools) {
+void expect_wire_opening(WireReader& r, const Datagram& d, const Opening& o) {
+  EXPECT_EQ(r.u16(0), o.send_seq) << "sendSeqCount";
+  EXPECT_EQ(r.u16(2), o.refl_seq) << "reflSeqCount";
+  EXPECT_EQ(r.u16(4), d.size) << "packetSize";
+  EXPECT_EQ(r.u16(6), d.id) << "datagramId";
   for (int i = 0; i < 16; ++i) {
     EXPECT_EQ(r.f32(8 + 4 * i), code_at(8 + 4 * i)) << "realData " << i;
-    EXPECT_EQ(r.i32(72 + 4 * i), int_at(i)) << "intData " << i;
+    EXPECT_EQ(r.i32(72 + 4 * i), o.krl_ints(i)) << "intData " << i;
   }
-  EXPECT_EQ(r.u16(136), bools);
+  EXPECT_EQ(r.u16(136), o.krl_bools);
   EXPECT_EQ(r.u16(138), 0) << "fill";
 }
 
@@ -149,10 +179,9 @@ int cmd_in_ints(int i) { return -i; }
 // --- measurement: struct -> bytes ---------------------------------------------------------
 
 TEST(FriMeasurementLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
+  const Opening opening{0x1234, 0xabcd, msr_out_ints, 0x8421};
   FriMeasurement m;
-  m.send_seq_count = 0x1234;
-  m.refl_seq_count = 0xabcd;
-  set_krl(m.krl, msr_out_ints, 0x8421);
+  set_opening(m, opening);
   m.intf.state = FriState::Command;
   m.intf.quality = FriQuality::Bad;
   m.intf.miss_counter = 0xdeadbeef;
@@ -169,11 +198,7 @@ TEST(FriMeasurementLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
 
   EXPECT_EQ(bytes[0], 0x34);  // little endian, spelled out once
   EXPECT_EQ(bytes[1], 0x12);
-  EXPECT_EQ(r.u16(0), 0x1234);
-  EXPECT_EQ(r.u16(2), 0xabcd);
-  EXPECT_EQ(r.u16(4), 916);
-  EXPECT_EQ(r.u16(6), 0x2006);
-  expect_wire_krl(r, msr_out_ints, 0x8421);
+  expect_wire_opening(r, kMeasurementDatagram, opening);
   EXPECT_EQ(r.u16(144), 2) << "state";
   EXPECT_EQ(r.u16(146), 1) << "quality";
   EXPECT_EQ(r.u32(176), 0xdeadbeefu) << "missCounter";
@@ -207,14 +232,12 @@ TEST(FriMeasurementLayout, RotationalPartOfWrenchAndJacobianGoesOutAsZYX) {
 
 // --- measurement: bytes -> struct ---------------------------------------------------------
 
+const Opening kHandBuiltMeasurementOpening{0x0102, 0xfffe, msr_in_ints, 0x0001};
+
 MeasurementBytes hand_built_measurement() {
   MeasurementBytes bytes{};
   WireWriter w(bytes.data());
-  w.u16(0, 0x0102);
-  w.u16(2, 0xfffe);
-  w.u16(4, 916);
-  w.u16(6, 0x2006);
-  write_krl(w, msr_in_ints, 0x0001);
+  write_opening(w, kMeasurementDatagram, kHandBuiltMeasurementOpening);
   w.u16(144, 1);
   w.u16(146, 3);
   w.u32(176, 123456);
@@ -231,9 +254,7 @@ TEST(FriMeasurementLayout, EveryFieldIsDecodedFromItsDocumentedOffset) {
   FriMeasurement m;
   ASSERT_EQ(decode_measurement(bytes.data(), bytes.size(), m), DecodeStatus::Ok);
 
-  EXPECT_EQ(m.send_seq_count, 0x0102);
-  EXPECT_EQ(m.refl_seq_count, 0xfffe);
-  expect_krl(m.krl, msr_in_ints, 0x0001);
+  expect_opening(m, kHandBuiltMeasurementOpening);
   EXPECT_EQ(m.intf.state, FriState::Monitor);
   EXPECT_EQ(m.intf.quality, FriQuality::Perfect);
   EXPECT_EQ(m.intf.miss_counter, 123456u);
@@ -272,10 +293,9 @@ TEST(FriMeasurementLayout, InvalidEnumValuesReadAsTheFailSafeOne) {
 // --- command ------------------------------------------------------------------------------
 
 TEST(FriCommandLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
+  const Opening opening{0xfffe, 0x0001, cmd_out_ints, 0x1001};
   FriCommand c;
-  c.send_seq_count = 0xfffe;
-  c.refl_seq_count = 0x0001;
-  set_krl(c.krl, cmd_out_ints, 0x1001);
+  set_opening(c, opening);
   c.cmd_flags = 0x00003535;
   set_floats(c, kCommandFloats);
 
@@ -284,11 +304,7 @@ TEST(FriCommandLayout, EveryFieldIsEncodedAtItsDocumentedOffset) {
   encode_command(c, bytes);
   WireReader r(bytes.data(), bytes.size());
 
-  EXPECT_EQ(r.u16(0), 0xfffe);
-  EXPECT_EQ(r.u16(2), 0x0001);
-  EXPECT_EQ(r.u16(4), 376);
-  EXPECT_EQ(r.u16(6), 0x1005);
-  expect_wire_krl(r, cmd_out_ints, 0x1001);
+  expect_wire_opening(r, kCommandDatagram, opening);
   EXPECT_EQ(r.u32(140), 0x00003535u) << "cmdFlags";
   expect_wire_floats(r, kCommandFloats);
   EXPECT_TRUE(r.unread().empty()) << "first byte the test did not check: " << r.unread().front();
@@ -312,14 +328,12 @@ TEST(FriCommandLayout, AdditionalWrenchAndCartesianImpedanceGoOutAsZYX) {
   }
 }
 
+const Opening kHandBuiltCommandOpening{77, 76, cmd_in_ints, 0x0003};
+
 CommandBytes hand_built_command() {
   CommandBytes bytes{};
   WireWriter w(bytes.data());
-  w.u16(0, 77);
-  w.u16(2, 76);
-  w.u16(4, 376);
-  w.u16(6, 0x1005);
-  write_krl(w, cmd_in_ints, 0x0003);
+  write_opening(w, kCommandDatagram, kHandBuiltCommandOpening);
   w.u32(140, 0x0035);
   write_floats(w, kCommandFloats);
   return bytes;
@@ -329,9 +343,7 @@ TEST(FriCommandLayout, EveryFieldIsDecodedFromItsDocumentedOffset) {
   const CommandBytes bytes = hand_built_command();
   FriCommand c;
   ASSERT_EQ(decode_command(bytes.data(), bytes.size(), c), DecodeStatus::Ok);
-  EXPECT_EQ(c.send_seq_count, 77);
-  EXPECT_EQ(c.refl_seq_count, 76);
-  expect_krl(c.krl, cmd_in_ints, 0x0003);
+  expect_opening(c, kHandBuiltCommandOpening);
   EXPECT_EQ(c.cmd_flags, 0x0035u);
   expect_floats(c, kCommandFloats);
 }
@@ -382,21 +394,24 @@ TEST(FriRoundTrip, CommandSurvivesEncodeAndDecodeToSinglePrecision) {
   }
 }
 
+// Every byte of `bytes` is zero but packetSize and datagramId (offsets 4-7).
+template <std::size_t N>
+void expect_zeros_apart_from_size_and_id(const std::array<std::uint8_t, N>& bytes) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (i < 4 || i >= 8) {
+      ASSERT_EQ(bytes[i], 0) << i;
+    }
+}
+
 TEST(FriRoundTrip, DefaultStructsEncodeToZerosApartFromSizeAndId) {
   MeasurementBytes mb;
   mb.fill(0xee);
   encode_measurement(FriMeasurement{}, mb);
-  for (std::size_t i = 0; i < mb.size(); ++i)
-    if (i < 4 || i >= 8) {
-      ASSERT_EQ(mb[i], 0) << i;
-    }
+  expect_zeros_apart_from_size_and_id(mb);
   CommandBytes cb;
   cb.fill(0xee);
   encode_command(FriCommand{}, cb);
-  for (std::size_t i = 0; i < cb.size(); ++i)
-    if (i < 4 || i >= 8) {
-      ASSERT_EQ(cb[i], 0) << i;
-    }
+  expect_zeros_apart_from_size_and_id(cb);
 }
 
 // --- refusals -----------------------------------------------------------------------------
@@ -421,26 +436,28 @@ TEST(FriRefusal, CommandOfWrongLengthIsRefused) {
   EXPECT_EQ(decode_command(nullptr, 376, c), DecodeStatus::WrongSize);
 }
 
+// How the hand-built datagram decodes with the u16 at `offset` set to `value`.
+DecodeStatus measurement_status_with_u16(std::size_t offset, std::uint16_t value) {
+  MeasurementBytes bytes = hand_built_measurement();
+  WireWriter(bytes.data()).u16(offset, value);
+  FriMeasurement m;
+  return decode_measurement(bytes.data(), bytes.size(), m);
+}
+DecodeStatus command_status_with_u16(std::size_t offset, std::uint16_t value) {
+  CommandBytes bytes = hand_built_command();
+  WireWriter(bytes.data()).u16(offset, value);
+  FriCommand c;
+  return decode_command(bytes.data(), bytes.size(), c);
+}
+
 TEST(FriRefusal, PacketSizeFieldMustMatch) {
-  MeasurementBytes m = hand_built_measurement();
-  WireWriter(m.data()).u16(4, 915);
-  FriMeasurement msr;
-  EXPECT_EQ(decode_measurement(m.data(), m.size(), msr), DecodeStatus::WrongPacketSize);
-  CommandBytes c = hand_built_command();
-  WireWriter(c.data()).u16(4, 916);
-  FriCommand cmd;
-  EXPECT_EQ(decode_command(c.data(), c.size(), cmd), DecodeStatus::WrongPacketSize);
+  EXPECT_EQ(measurement_status_with_u16(4, 915), DecodeStatus::WrongPacketSize);
+  EXPECT_EQ(command_status_with_u16(4, 916), DecodeStatus::WrongPacketSize);
 }
 
 TEST(FriRefusal, DatagramIdMustMatch) {
-  MeasurementBytes m = hand_built_measurement();
-  WireWriter(m.data()).u16(6, 0x1005);
-  FriMeasurement msr;
-  EXPECT_EQ(decode_measurement(m.data(), m.size(), msr), DecodeStatus::WrongDatagramId);
-  CommandBytes c = hand_built_command();
-  WireWriter(c.data()).u16(6, 0x2006);
-  FriCommand cmd;
-  EXPECT_EQ(decode_command(c.data(), c.size(), cmd), DecodeStatus::WrongDatagramId);
+  EXPECT_EQ(measurement_status_with_u16(6, 0x1005), DecodeStatus::WrongDatagramId);
+  EXPECT_EQ(command_status_with_u16(6, 0x2006), DecodeStatus::WrongDatagramId);
 }
 
 // Offsets of every float of a datagram, from the tables above.
