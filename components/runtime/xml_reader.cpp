@@ -81,6 +81,14 @@ std::string tag_text(const XMLElement* e) {
   return out + ">";
 }
 
+// The entries of a cpf bag, in order: its child elements but the <description>s.
+const XMLElement* skip_descriptions(const XMLElement* f) {
+  while (f && std::string(f->Name()) == "description") f = f->NextSiblingElement();
+  return f;
+}
+const XMLElement* first_entry(const XMLElement* bag) { return skip_descriptions(bag->FirstChildElement()); }
+const XMLElement* next_entry(const XMLElement* f) { return skip_descriptions(f->NextSiblingElement()); }
+
 class Reader {
  public:
   Reader(DeploymentSpec& spec, std::vector<Problem>& problems) : spec_(spec), problems_(problems) {}
@@ -113,7 +121,7 @@ class Reader {
       return;
     }
     open_.push_back(canonical);
-    for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) read_top(e);
+    for (const XMLElement* e = first_entry(root); e; e = next_entry(e)) read_top(e);
     open_.pop_back();
   }
 
@@ -195,7 +203,6 @@ class Reader {
       if (name == "Import") spec_.imports.push_back({value, loc(e)});
       return;  // Path: where RTT would look for the modules; these are built in
     }
-    if (is(e, "description")) return;
     if (!is(e, "struct")) {
       problem(e, "unexpected element at the top level (expected a component struct, a ConnPolicy, an Include, "
                  "an Import or a Path)");
@@ -214,8 +221,7 @@ class Reader {
     p.name = attr(e, "name");
     p.where = loc(e);
     bool size_given = false;
-    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
-      if (is(f, "description")) continue;
+    for (const XMLElement* f = first_entry(e); f; f = next_entry(f)) {
       std::string field = attr(f, "name"), text;
       if (field == "type") {
         if (!simple_of(f, united(kCpfIntTypes, {"string"}), "a connection type", text)) continue;
@@ -251,9 +257,8 @@ class Reader {
     c.type = attr(e, "type");
     c.where = loc(e);
     declared_in_.emplace(c.name, open_);  // the first declaration's chain of files, kept
-    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
+    for (const XMLElement* f = first_entry(e); f; f = next_entry(f)) {
       std::string field = attr(f, "name"), text;
-      if (is(f, "description")) continue;
       if (field == "Activity" && is(f, "struct")) read_activity(f, c);
       else if (field == "Properties" && is(f, "struct")) read_properties(f, c);
       else if (field == "Ports" && is(f, "struct")) read_ports(f, c);
@@ -285,8 +290,8 @@ class Reader {
       if (c.name == name) first = &c;
     if (!first || first->type != type || !includes_first_declaration(name))
       return false;  // a declaration (or a duplicate, refused by the deployer)
-    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement())
-      if (!is(f, "description") && !(is(f, "struct") && attr(f, "name") == "Properties")) return false;
+    for (const XMLElement* f = first_entry(e); f; f = next_entry(f))
+      if (!(is(f, "struct") && attr(f, "name") == "Properties")) return false;
     ComponentSpec amendment;
     for (const XMLElement* f = e->FirstChildElement("struct"); f; f = f->NextSiblingElement("struct"))
       read_properties(f, amendment);
@@ -319,8 +324,7 @@ class Reader {
     }
     a.kind = known->second;
     bool period_given = false;
-    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
-      if (is(f, "description")) continue;
+    for (const XMLElement* f = first_entry(e); f; f = next_entry(f)) {
       const std::string field = attr(f, "name");
       if (field == "Period" || field == "Timeout") read_activity_time(f, field, type, a, period_given);
       else if (field == "Priority" || field == "CpuAffinity") read_activity_int(f, field, a);
@@ -382,8 +386,7 @@ class Reader {
   }
 
   void read_properties(const XMLElement* e, ComponentSpec& c) {
-    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
-      if (is(f, "description")) continue;
+    for (const XMLElement* f = first_entry(e); f; f = next_entry(f)) {
       PropertySetting p;
       p.name = attr(f, "name");
       p.where = loc(f);
@@ -398,8 +401,7 @@ class Reader {
         p.is_array = true;
         p.xml_type = "array";
         bool ok = true;
-        for (const XMLElement* item = f->FirstChildElement(); item; item = item->NextSiblingElement()) {
-          if (is(item, "description")) continue;
+        for (const XMLElement* item = first_entry(f); item; item = next_entry(item)) {
           std::string text;
           if (!simple_of(item, united(kCpfRealTypes, kCpfIntTypes), "an array element", text)) {
             ok = false;
@@ -417,8 +419,7 @@ class Reader {
   }
 
   void read_ports(const XMLElement* e, ComponentSpec& c) {
-    for (const XMLElement* f = e->FirstChildElement(); f; f = f->NextSiblingElement()) {
-      if (is(f, "description")) continue;
+    for (const XMLElement* f = first_entry(e); f; f = next_entry(f)) {
       PortSetting p;
       p.port = attr(f, "name");
       p.where = loc(f);
