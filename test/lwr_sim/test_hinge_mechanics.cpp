@@ -60,6 +60,8 @@ class FreeDoor {
       if (until()) return;
     }
   }
+  // Steps for `seconds` with a constant pull of `force_n`.
+  void pull_for(double seconds, double force_n) { run(seconds, [=](double) { return force_n; }); }
 
   ss::DoorSceneParams params;
   ss::HingeMechanics hinge;
@@ -90,7 +92,7 @@ TEST(HingeMechanics, TheSpringsTorqueAtAnAngle) {
   const double pulls[2] = {6.0, 8.0};
   for (int i = 0; i < 2; ++i) {
     FreeDoor d(p);
-    d.run(6.0, [&](double) { return pulls[i]; });
+    d.pull_for(6.0, pulls[i]);
     settled[i] = d.angle();
     EXPECT_LT(std::abs(d.rate()), 1e-3);
   }
@@ -105,16 +107,21 @@ TEST(HingeMechanics, TheSpringsTorqueAtAnAngle) {
   EXPECT_NEAR(pulls[1] * w, -ss::spring_torque(ss::HingeModel::from(p, 0.0), settled[1]), 0.02);
 }
 
+// The speed a constant pull of `pull_n` settles to: pulled for `settle_s`, then measured over 0.5 s.
+double settled_speed(FreeDoor& d, double pull_n, double settle_s) {
+  d.pull_for(settle_s, pull_n);
+  const double a0 = d.angle(), t0 = d.data->time;
+  d.pull_for(0.5, pull_n);
+  return (d.angle() - a0) / (d.data->time - t0);
+}
+
 // A soft-close damper: the speed a constant pull settles to gives the damper's torque at that speed.
 TEST(HingeMechanics, TheDampersTorqueAtASpeed) {
   ss::DoorSceneParams p = door(10.0);
   p.hinge_damping = 5.0;
   FreeDoor d(p);
   const double pull = 5.0, torque = pull * p.door_width;  // 2 Nm: 0.4 rad/s expected
-  d.run(0.3, [&](double) { return pull; });               // ~10 time constants I/c
-  const double a0 = d.angle(), t0 = d.data->time;
-  d.run(0.5, [&](double) { return pull; });
-  const double speed = (d.angle() - a0) / (d.data->time - t0);
+  const double speed = settled_speed(d, pull, 0.3);       // ~10 time constants I/c
   std::printf("[ damper   ] %.1f Nm of pull settles at %.4f rad/s: %.3f Nms/rad (key: 5), %.3f Nm at that "
               "speed\n", torque, speed, torque / speed, 5.0 * speed);
   EXPECT_NEAR(torque / speed, 5.0, 0.05);
@@ -135,17 +142,17 @@ TEST(HingeMechanics, TheCatchsBreakawayForceAtTheHandle) {
   p.catch_width = 5.0;
   p.hinge_friction = 0.5;
   FreeDoor d(p);
-  d.run(0.5, [](double) { return 0.0; });  // settles on the seal, pulled shut by the catch
+  d.pull_for(0.5, 0.0);  // settles on the seal, pulled shut by the catch
   const double seated = d.angle();
   const double expected = (3.0 + 0.5) / p.door_width;
   const double at = breakaway_n(d, 1.0, deg(-seated) + 0.1, 20.0);
-  d.run(1.0, [&](double) { return at; });  // once out, the same pull takes the door out of the catch
+  d.pull_for(1.0, at);  // once out, the same pull takes the door out of the catch
   std::printf("[ catch    ] 3 Nm within 5 deg, friction 0.5 Nm: breaks away at %.3f N at the handle (expected "
               "%.3f N); 1 s later the door is at %.1f deg\n", at, expected, deg(d.angle()));
   EXPECT_NEAR(at, expected, 0.03 * expected);
   EXPECT_GT(deg(d.angle()), p.catch_width);
   FreeDoor weak(p);
-  weak.run(2.0, [&](double) { return 0.9 * expected; });
+  weak.pull_for(2.0, 0.9 * expected);
   // Held: the seal unloaded, the door no further than MuJoCo's soft dry friction lets it creep (about 0.15 deg).
   std::printf("[ catch    ] 90 %% of that pull for 2 s: the door at %.3f deg\n", deg(weak.angle()));
   EXPECT_LT(deg(weak.angle()), 0.5) << "90 % of the breakaway force must not open the door";
@@ -162,10 +169,7 @@ TEST(HingeMechanics, TheStaticFrictionsBreakaway) {
   const double expected = 1.5 / p.door_width;
   // Moving, a pull of 0.8 Nm (above the dynamic, below the static) keeps it going: (0.8 - 0.5) / 0.5 rad/s.
   const double keep = 0.8 / p.door_width;
-  d.run(2.0, [&](double) { return keep; });  // 6 time constants I / c
-  const double a0 = d.angle(), t0 = d.data->time;
-  d.run(0.5, [&](double) { return keep; });
-  const double speed = (d.angle() - a0) / (d.data->time - t0);
+  const double speed = settled_speed(d, keep, 2.0);  // 6 time constants I / c
   const double dynamic = 0.8 - p.hinge_damping * speed;
   std::printf("[ stiction ] static 1.5 Nm: breaks away at %.3f N (expected %.3f N); moving under 0.8 Nm at %.3f "
               "rad/s: dynamic friction %.3f Nm (key 0.5)\n", at, expected, speed, dynamic);
@@ -173,7 +177,7 @@ TEST(HingeMechanics, TheStaticFrictionsBreakaway) {
   EXPECT_NEAR(dynamic, 0.5, 0.02);
   FreeDoor rest(p);
   const double start = rest.angle();
-  rest.run(2.0, [&](double) { return keep; });
+  rest.pull_for(2.0, keep);
   EXPECT_LT(std::abs(deg(rest.angle() - start)), 0.01) << "0.8 Nm must not start the door at rest";
 }
 
@@ -186,7 +190,7 @@ TEST(HingeMechanics, TheStopsStiffness) {
     p.stop_stiffness = stiffness;
     p.hinge_damping = 2.0;
     FreeDoor d(p);
-    d.run(3.0, [](double) { return 10.0; });  // 4 Nm into the stop
+    d.pull_for(3.0, 10.0);  // 4 Nm into the stop
     return d.angle() - 30.0 * M_PI / 180.0;
   };
   const double torque = 10.0 * 0.4;
