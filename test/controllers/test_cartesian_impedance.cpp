@@ -48,6 +48,20 @@ struct Rig {
     sp.damping[2] = 80.0;
     return sp;
   }
+  // Started with D at E's pose at `joints`, one cycle measured there: the tool at rest at D.
+  void start_at_rest(const JointVector& joints) {
+    configure_and_start(ci);
+    setpoint.write(pull(joints, Vector3d::Zero()));
+    q.write(joints);
+    clock.step();
+  }
+  // The joint step that moves E by `distance` (m) along its own z axis from `joints`.
+  JointVector step_along_tool_z(const JointVector& joints, double distance) {
+    const Jacobian j_tcp = kinematics::LwrKinematics(urdf_path(), "tcp").jacobian(joints);
+    Vector6 dx = Vector6::Zero();
+    dx.head<3>() = tool_at(joints).linear().col(2) * distance;
+    return j_tcp.completeOrthogonalDecomposition().solve(dx);
+  }
 };
 
 }  // namespace
@@ -107,16 +121,10 @@ TEST(CartesianImpedance, AZSpringGivesTheTorquesOfAForceAlongTheToolZ) {
 
 TEST(CartesianImpedance, DampingOpposesTheMeasuredVelocityOfTheTool) {
   Rig r;
-  configure_and_start(r.ci);
-  JointVector q = some_q();
-  r.setpoint.write(r.pull(q, Vector3d::Zero()));
-  r.q.write(q);
-  r.clock.step();
+  const JointVector q = some_q();
+  r.start_at_rest(q);
   // Move the joints so that E moves 0.04 mm along its z in one cycle (0.04 m/s).
-  const Jacobian j_tcp = kinematics::LwrKinematics(urdf_path(), "tcp").jacobian(q);
-  Vector6 dx = Vector6::Zero();
-  dx.head<3>() = r.tool_at(q).linear().col(2) * 0.04e-3;
-  const JointVector dq = j_tcp.completeOrthogonalDecomposition().solve(dx);
+  const JointVector dq = r.step_along_tool_z(q, 0.04e-3);
   r.q.write(q + dq);
   r.clock.step();
   const Vector6 twist = r.tool_twist.get();
@@ -136,16 +144,10 @@ TEST(CartesianImpedance, DampingOpposesTheMeasuredVelocityOfTheTool) {
 // spans twice the motion, and the velocity must not read twice as fast.
 TEST(CartesianImpedance, VelocityUsesTheTimeBetweenMeasurements) {
   Rig r;
-  configure_and_start(r.ci);
-  JointVector q = some_q();
-  r.setpoint.write(r.pull(q, Vector3d::Zero()));
-  r.q.write(q);
-  r.clock.step();
+  const JointVector q = some_q();
+  r.start_at_rest(q);
   r.clock.step();  // a cycle without a new measurement
-  const Jacobian j_tcp = kinematics::LwrKinematics(urdf_path(), "tcp").jacobian(q);
-  Vector6 dx = Vector6::Zero();
-  dx.head<3>() = r.tool_at(q).linear().col(2) * 0.08e-3;  // 0.08 mm in 2 ms: 0.04 m/s
-  r.q.write(q + j_tcp.completeOrthogonalDecomposition().solve(dx));
+  r.q.write(q + r.step_along_tool_z(q, 0.08e-3));  // 0.08 mm in 2 ms: 0.04 m/s
   r.clock.step();
   EXPECT_NEAR(r.tool_twist.get()[2], 0.04, 2e-4);
 }
