@@ -20,10 +20,10 @@ import time
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from xml.sax.saxutils import escape
 
 import numpy as np
 
+from safedoor import cpf
 from safedoor.errors import ConfigError
 
 FORMATS = (".mp4", ".gif")
@@ -109,28 +109,12 @@ def renderer_module():
 
 def recording_deployment(base: Path, states: Path, period_s: float, capacity: int) -> Path:
     """A deployment file next to `states`: `base` and a SceneRecorder writing LWRSim.sceneState to `states`."""
-    xml = f"""<?xml version="1.0" encoding="UTF-8"?>
-<!-- Written by safedoor.video: {escape(base.name)} and a recorder of the scene's configuration, for a video. -->
-<properties>
-  <simple name="Include" type="string"><value>{escape(str(base.resolve()))}</value></simple>
-  <struct name="SceneRecorder" type="SceneRecorder">
-    <struct name="Activity" type="PeriodicActivity">
-      <simple name="Period" type="double"><value>{period_s!r}</value></simple>
-      <simple name="Priority" type="short"><value>0</value></simple>
-      <simple name="Scheduler" type="string"><value>ORO_SCHED_OTHER</value></simple>
-    </struct>
-    <simple name="AutoConf" type="boolean"><value>1</value></simple>
-    <simple name="AutoStart" type="boolean"><value>1</value></simple>
-    <struct name="Properties" type="PropertyBag">
-      <simple name="path" type="string"><value>{escape(str(states.resolve()))}</value></simple>
-      <simple name="capacity" type="long"><value>{int(capacity)}</value></simple>
-    </struct>
-    <struct name="Ports" type="PropertyBag">
-      <simple name="sceneState" type="string"><value>scene_state</value></simple>
-    </struct>
-  </struct>
-</properties>
-"""
+    recorder = cpf.component("SceneRecorder", "SceneRecorder", "PeriodicActivity",
+                             {"Period": float(period_s), "Priority": 0, "Scheduler": "ORO_SCHED_OTHER"},
+                             {"path": str(states.resolve()), "capacity": int(capacity)}, {"sceneState": "scene_state"})
+    xml = cpf.properties_file(cpf.simple("Include", str(base.resolve())), recorder,
+                              comment=f"Written by safedoor.video: {base.name} and a recorder of the scene's "
+                                      "configuration, for a video.")
     out = states.with_name(states.stem + "_deployment.xml")
     out.write_text(xml)
     return out

@@ -7,31 +7,20 @@ import subprocess
 import pytest
 
 from conftest import BIN, ROOT
+from safedoor import cpf
 from safedoor.task.link import free_udp_port
 
 PROBE = BIN / "safedoor-fri-probe"
 
 
-PROXY_XML = """<?xml version="1.0" encoding="UTF-8"?>
-<properties>
-  <simple name="Include" type="string"><value>{lwr_sim}</value></simple>
-  <simple name="Import" type="string"><value>safedoor_fault_proxy</value></simple>
-  <struct name="FaultProxy" type="UdpFaultProxy">
-    <struct name="Activity" type="FileDescriptorActivity">
-      <simple name="Timeout" type="double"><value>0.0005</value></simple>
-    </struct>
-    <simple name="AutoConf" type="boolean"><value>1</value></simple>
-    <simple name="AutoStart" type="boolean"><value>1</value></simple>
-    <struct name="Properties" type="PropertyBag">
-      <simple name="krc_side_port" type="long"><value>{proxy_port}</value></simple>
-      <simple name="remote_port" type="long"><value>{probe_port}</value></simple>
-      <simple name="msr_drop_rate" type="double"><value>0.3</value></simple>
-      <simple name="cmd_drop_rate" type="double"><value>0.3</value></simple>
-      <simple name="msr_duplicate_rate" type="double"><value>0.05</value></simple>
-    </struct>
-  </struct>
-</properties>
-"""
+def proxy_xml(proxy_port: int, probe_port: int) -> str:
+    """The emulator (deployment/lwr_sim.xml) behind a fault proxy on `proxy_port` that drops and doubles datagrams
+    on their way to the probe on `probe_port`."""
+    proxy = cpf.component("FaultProxy", "UdpFaultProxy", "FileDescriptorActivity", {"Timeout": 0.0005},
+                          {"krc_side_port": proxy_port, "remote_port": probe_port, "msr_drop_rate": 0.3,
+                           "cmd_drop_rate": 0.3, "msr_duplicate_rate": 0.05})
+    return cpf.properties_file(cpf.simple("Include", str(ROOT / "deployment" / "lwr_sim.xml")),
+                               cpf.simple("Import", "safedoor_fault_proxy"), proxy)
 
 
 def run_probe(krc_args: list[str], probe_port: int, seconds: float = 3.0):
@@ -66,8 +55,7 @@ def test_with_a_good_link_the_probe_reports_every_second_stays_in_monitor_mode_a
 def test_through_the_fault_proxy_the_probe_shows_the_refusals_and_says_not_fit(tmp_path):
     probe_port, proxy_port = free_udp_port(), free_udp_port()
     xml = tmp_path / "krc_behind_proxy.xml"
-    xml.write_text(PROXY_XML.format(lwr_sim=ROOT / "deployment" / "lwr_sim.xml", proxy_port=proxy_port,
-                                    probe_port=probe_port))
+    xml.write_text(proxy_xml(proxy_port, probe_port))
     status, out, err, lines, krc_status, krc_err = run_probe(
         [str(xml), "--set", f"LWRSim.remote_port={proxy_port}"], probe_port)
     assert status == 1, out + err

@@ -9,27 +9,17 @@ import pytest
 
 import safedoor
 from conftest import BIN, ROOT
+from safedoor import cpf
 from safedoor.task.link import free_udp_port
 
 QUALITY_OK = safedoor._core.FRI_QUALITY_OK  # the lowest FRI quality at which the KRC may be commanded
 
-REMOTE_XML = """<?xml version="1.0" encoding="UTF-8"?>
-<properties>
-  <struct name="FRI" type="FRIComponent">
-    <struct name="Activity" type="EventDrivenActivity">
-      <simple name="Timeout" type="double"><value>0.5</value></simple>
-      <simple name="Priority" type="short"><value>80</value></simple>
-      <simple name="Scheduler" type="string"><value>ORO_SCHED_RT</value></simple>
-    </struct>
-    <simple name="AutoConf" type="boolean"><value>1</value></simple>
-    <simple name="AutoStart" type="boolean"><value>1</value></simple>
-    <struct name="Properties" type="PropertyBag">
-      <simple name="local_port" type="long"><value>{port}</value></simple>
-      <simple name="timeout_s" type="double"><value>5.0</value></simple>
-    </struct>
-  </struct>
-</properties>
-"""
+
+def remote_xml(port: int) -> str:
+    """FRIComponent alone on a real-time thread, bound to `port`, waiting up to 5 s for the KRC."""
+    return cpf.properties_file(cpf.component(
+        "FRI", "FRIComponent", "EventDrivenActivity", {"Timeout": 0.5, "Priority": 80, "Scheduler": "ORO_SCHED_RT"},
+        {"local_port": port, "timeout_s": 5.0}))
 
 
 def status(fri) -> dict:
@@ -40,7 +30,7 @@ def status(fri) -> dict:
 def test_emulator_process_and_fri_remote_run_the_link_at_1khz_in_real_time(tmp_path):
     port = free_udp_port()
     xml = tmp_path / "remote.xml"
-    xml.write_text(REMOTE_XML.format(port=port))
+    xml.write_text(remote_xml(port))
     # The remote binds first, as FRIComponent waits for the KRC: no measurement is sent into the void.
     remote = safedoor.Deployment.load(xml, lockstep=False)
     remote.apply_auto()
