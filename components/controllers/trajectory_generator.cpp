@@ -145,8 +145,10 @@ void TrajectoryGenerator::run(const Cycle& cycle, bool hold) noexcept {
     setpoint_.desired = follow_compliant(setpoint_.desired, measured, setpoint_.stiffness);
   setpoint_.desired = integrate_desired(setpoint_.desired, measured, law_velocity(velocity, wrench_e, have_wrench),
                                         dt);  // (8), with (18) every cycle under the stop law
-  if (fresh && have_wrench) relieve(measured, wrench_e, dt);
-  if (fresh && have_wrench) bound_speed(measured, wrench_e, dt);
+  if (fresh && have_wrench) {
+    relieve(measured, wrench_e, dt);
+    bound_speed(measured, wrench_e, dt);
+  }
 
   setpoint_out_.write(setpoint_);
   watchdog_out_.write(tripped);
