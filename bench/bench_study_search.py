@@ -22,6 +22,7 @@ from pathlib import Path
 
 from common import write_json
 
+from safedoor.door.strategy import LAWS
 from safedoor.study import engine
 from safedoor.study.evaluate import Limits
 from safedoor.study.families import DEFAULT_FAMILY, sample_doors
@@ -47,8 +48,10 @@ def one(client, grid, doors, prune: bool, adaptive: bool, workers: int, law: str
         wall = time.monotonic() - t0
         rec = json.loads((Path(tmp) / "recommendation.json").read_text()) if status == 0 else None
         computed = len(_rows(Path(tmp) / "timings.csv"))  # every run that ran (the folder was empty)
-        pruned = sum(r["stop_reason"] == "pruned" for r in _rows(Path(tmp) / "runs.csv"))
         points = len(_rows(Path(tmp) / "points.csv"))
+        # Every task (each evaluated point and the paper's K/B, on every door) ran or was pruned; runs.csv does
+        # not hold the paper's, so the pruned ones are counted as what did not run.
+        pruned = (points + 1) * len(doors) - computed
     return {"computed": computed, "pruned": pruned, "points": points, "wall_s": wall,
             "recommendation": None if rec is None else [rec["stiffness"], rec["damping"]]}
 
@@ -59,7 +62,7 @@ def main() -> None:
     p.add_argument("--damping", default="80,160,240,320,480")
     p.add_argument("--sample", type=int, default=0, help="doors drawn from the default family, besides the 8 named")
     p.add_argument("--workers", type=int, default=engine.default_workers())
-    p.add_argument("--law", choices=("paper", "bounded"), default="bounded")
+    p.add_argument("--law", choices=LAWS, default="bounded")
     p.add_argument("--json", default=None)
     a = p.parse_args()
     grid = parse_grid(a.stiffness, a.damping, "0")

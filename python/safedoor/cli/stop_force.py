@@ -14,6 +14,7 @@ import math
 from pathlib import Path
 
 from safedoor.cli.common import OneLineParser, fail
+from safedoor.door.strategy import LAWS
 
 PROG = "stop_force.py"
 POINTS = ("right:0.3:20:1000:160,right:0.3:20:1000:40,right:0.3:20:1000:320,right:0.3:20:250:160,"
@@ -58,7 +59,7 @@ def measure(hinge: str, width: float, stop: float, k: float, b: float, law: str)
 
 def main(argv=None) -> int:
     p = OneLineParser(prog=PROG, description=__doc__.split("\n\n")[0])
-    p.add_argument("--law", choices=("paper", "bounded"), default="paper")
+    p.add_argument("--law", choices=LAWS, default="paper")
     p.add_argument("--points", default=POINTS, metavar="H:W:STOP:K:B,...")
     a = p.parse_args(argv)
     points = [point(t) for t in a.points.split(",")]
